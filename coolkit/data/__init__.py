@@ -1,0 +1,1 @@
+"""Data shipped with coolkit: rate sets (``rates/``) and default tables (``tables/``)."""

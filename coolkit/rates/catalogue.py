@@ -1,0 +1,66 @@
+"""The processes a rate set provides: names, what they multiply, and units.
+
+Every rate-set file names its entries by these keys. The network and the
+cooling function only ever read the keys listed here, so a rate set is
+complete when it provides every required key.
+
+``densities`` lists the number densities the coefficient multiplies to give
+a volumetric rate (cm^-3 s^-1 for reactions, erg cm^-3 s^-1 for cooling).
+``"ff_ions"`` stands for ``n_HII + n_HeII + 4 n_HeIII`` (sum of Z^2 n_i).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Process:
+    """One entry of the catalogue."""
+
+    name: str
+    kind: str  # "rate" (reaction coefficient) or "cooling"
+    densities: tuple[str, ...]
+    description: str
+    required: bool = True
+    case_dependent: bool = False
+
+    @property
+    def units(self) -> str:
+        """CGS units of the coefficient."""
+        n = len(self.densities)
+        if self.kind == "rate":
+            return "cm^3 s^-1"
+        return "erg cm^3 s^-1" if n == 2 else "erg cm^6 s^-1"
+
+
+_P = Process
+PROCESSES: dict[str, Process] = {
+    p.name: p
+    for p in [
+        _P("ci_HI", "rate", ("e", "HI"), "collisional ionization HI + e -> HII + 2e"),
+        _P("ci_HeI", "rate", ("e", "HeI"), "collisional ionization HeI + e -> HeII + 2e"),
+        _P("ci_HeII", "rate", ("e", "HeII"), "collisional ionization HeII + e -> HeIII + 2e"),
+        _P("rr_HII", "rate", ("e", "HII"), "radiative recombination HII + e -> HI", case_dependent=True),
+        _P("rr_HeII", "rate", ("e", "HeII"), "radiative recombination HeII + e -> HeI", case_dependent=True),
+        _P("dr_HeII", "rate", ("e", "HeII"), "dielectronic recombination HeII + e -> HeI"),
+        _P("rr_HeIII", "rate", ("e", "HeIII"), "radiative recombination HeIII + e -> HeII", case_dependent=True),
+        _P("cool_ci_HI", "cooling", ("e", "HI"), "collisional ionization cooling of HI"),
+        _P("cool_ci_HeI", "cooling", ("e", "HeI"), "collisional ionization cooling of HeI"),
+        _P("cool_ci_HeII", "cooling", ("e", "HeII"), "collisional ionization cooling of HeII"),
+        _P("cool_ci_HeI_2S", "cooling", ("e", "e", "HeII"),
+           "collisional ionization cooling from HeI(2^3S) (Cen 1992)", required=False),
+        _P("cool_ce_HI", "cooling", ("e", "HI"), "collisional excitation (line) cooling of HI, all n"),
+        _P("cool_ce_HeI_triplet", "cooling", ("e", "e", "HeII"),
+           "collisional excitation cooling of the HeI 2^3S triplet (Cen 1992)", required=False),
+        _P("cool_ce_HeII", "cooling", ("e", "HeII"), "collisional excitation (line) cooling of HeII, n=2"),
+        _P("cool_rr_HII", "cooling", ("e", "HII"), "recombination cooling of HII", case_dependent=True),
+        _P("cool_rr_HeII", "cooling", ("e", "HeII"), "radiative recombination cooling of HeII", case_dependent=True),
+        _P("cool_dr_HeII", "cooling", ("e", "HeII"), "dielectronic recombination cooling of HeII"),
+        _P("cool_rr_HeIII", "cooling", ("e", "HeIII"), "recombination cooling of HeIII", case_dependent=True),
+        _P("cool_ff", "cooling", ("e", "ff_ions"), "free-free (bremsstrahlung) cooling, all ions"),
+    ]
+}
+
+RATE_NAMES: tuple[str, ...] = tuple(n for n, p in PROCESSES.items() if p.kind == "rate")
+COOLING_NAMES: tuple[str, ...] = tuple(n for n, p in PROCESSES.items() if p.kind == "cooling")
