@@ -1,0 +1,155 @@
+"""Equilibrium cooling functions: Lambda(T), f(T), heating, net rate, cooling time.
+
+Conventions (DESIGN.md):
+
+* volumetric rates in erg cm^-3 s^-1; normalised rates ``X_over_nH2 =
+  X / n_H^2`` in erg cm^3 s^-1 (what most simulation codes tabulate);
+* ``f_T = Lambda / (n_e n_i)`` with Lambda the radiative cooling (every
+  process but Compton) and ``n_i = n_HII + n_HeII + n_HeIII`` the ion
+  density: the seed's definition Lambda(rho, T) = n_e n_i f(T). Where
+  ``n_e n_i = 0`` (fully neutral gas) f_T is reported as 0;
+* ``net = cooling - heating``; net > 0 means the gas cools;
+* cooling time ``t_cool = u rho / net = n_tot k_B T / ((gamma - 1) net)``,
+  positive for net cooling, negative for net heating.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import constants, species
+from .equilibrium import _positive, solve_equilibrium
+from .network import RADIATIVE_PROCESSES, Abundances, HeatingCooling, Network
+
+#: Leading CSV/table columns of a cooling curve, in order (issue 3 interface).
+LEADING_COLUMNS = ("T", "nH", "z", "ne_over_nH", "x_HI", "x_HII", "x_HeI", "x_HeII", "x_HeIII", "mu",
+                   "cooling_over_nH2", "heating_over_nH2", "net_over_nH2", "f_T")
+#: Adiabatic index of a monatomic ideal gas.
+GAMMA_MONATOMIC = 5.0 / 3.0
+
+
+@dataclass(frozen=True)
+class CoolingCurve:
+    """Heating, cooling and ionization state on arrays of (T, n_H) at redshift z.
+
+    Attributes
+    ----------
+    T, nH : ndarray
+        Temperature [K], hydrogen density [cm^-3] (broadcast to one shape).
+    z : float
+        Redshift.
+    x : Abundances
+        Abundances relative to n_H.
+    terms : HeatingCooling
+        Every process, volumetric [erg cm^-3 s^-1].
+    y : float
+        He/H number ratio.
+    """
+
+    T: np.ndarray
+    nH: np.ndarray
+    z: float
+    x: Abundances
+    terms: HeatingCooling
+    y: float
+
+    @property
+    def mu(self) -> np.ndarray:
+        """Mean molecular weight [m_H]."""
+        return species.mean_molecular_weight(self.x.e, self.y)
+
+    @property
+    def f_T(self) -> np.ndarray:
+        """Radiative cooling per n_e n_i [erg cm^3 s^-1] (0 where there are no ions or electrons)."""
+        n_e_n_i = self.x.e * (self.x.HII + self.x.HeII + self.x.HeIII) * self.nH**2
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(n_e_n_i > 0, self.terms.radiative / np.where(n_e_n_i > 0, n_e_n_i, 1.0), 0.0)
+
+    def cooling_time(self, gamma: float = GAMMA_MONATOMIC) -> np.ndarray:
+        """``n_tot k_B T / ((gamma - 1) net)`` [s]; > 0 cooling, < 0 heating, inf at balance."""
+        n_tot = self.nH * (1.0 + self.y + self.x.e)
+        with np.errstate(divide="ignore"):
+            return n_tot * constants.k_B * self.T / ((gamma - 1.0) * self.terms.net)
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """Named columns: :data:`LEADING_COLUMNS`, then ``cool_<process>`` and ``heat_<process>``
+        (normalised by n_H^2). H fractions relative to n_H, He fractions relative to n_He."""
+        shape = self.T.shape
+        nH2 = self.nH**2
+        y = self.y
+        cols = {
+            "T": self.T, "nH": self.nH, "z": np.full(shape, float(self.z)), "ne_over_nH": self.x.e,
+            "x_HI": self.x.HI, "x_HII": self.x.HII,
+            "x_HeI": self.x.HeI / y if y > 0 else np.zeros(shape),
+            "x_HeII": self.x.HeII / y if y > 0 else np.zeros(shape),
+            "x_HeIII": self.x.HeIII / y if y > 0 else np.zeros(shape),
+            "mu": self.mu, "cooling_over_nH2": self.terms.total_cooling / nH2,
+            "heating_over_nH2": self.terms.total_heating / nH2, "net_over_nH2": self.terms.net / nH2,
+            "f_T": self.f_T,
+        }
+        cols.update({name: v / nH2 for name, v in self.terms.cooling.items()})
+        cols.update({name: v / nH2 for name, v in self.terms.heating.items()})
+        return {name: np.broadcast_to(v, shape) for name, v in cols.items()}
+
+
+def cooling_curve(T, nH, z: float = 0.0, rates="kwh96", uvb=None, X: float = 0.76,
+                  case: str | None = None, network: Network | None = None) -> CoolingCurve:
+    """Equilibrium ionization and every heating/cooling term at (T, n_H, z).
+
+    Parameters
+    ----------
+    T, nH : array_like
+        Temperature [K] and hydrogen density [cm^-3], finite and > 0, broadcastable.
+    z : float
+        Redshift (UV background amplitude, CMB temperature).
+    rates, uvb, X, case
+        As for :func:`coolkit.equilibrium`; ignored when ``network`` is given.
+    network : Network, optional
+        A configured network (reuse it to avoid re-reading the rate set).
+
+    Returns
+    -------
+    CoolingCurve
+    """
+    network = network or Network(rates, uvb, X, case)
+    T, nH = np.broadcast_arrays(_positive("T", T), _positive("nH", nH))
+    k = network.coefficients(T)
+    photo = network.photo_rates(z)
+    state = solve_equilibrium(network, T, nH, photo, k=k)
+    terms = network.heating_cooling(T, nH, state.x, z, k=k, photo=photo)
+    return CoolingCurve(T, nH, float(z), state.x, terms, network.y)
+
+
+def equilibrium_temperature(nH, z: float = 0.0, rates="kwh96", uvb=None, X: float = 0.76,
+                            case: str | None = None, T_range=(10.0, 1.0e9), points: int = 401) -> np.ndarray:
+    """Lowest thermally stable temperature where heating equals cooling [K].
+
+    The net rate (in ionization equilibrium) is evaluated on ``points``
+    log-spaced temperatures in ``T_range``; the first crossing from net
+    heating to net cooling is refined by 60 bisections in log T (relative
+    precision ~1e-16 of the bracket). Cells with no such crossing in the
+    range (e.g. no UV background, so the gas cools at every T above
+    T_CMB) get NaN.
+
+    Parameters
+    ----------
+    nH : array_like
+        Hydrogen density [cm^-3].
+    z, rates, uvb, X, case
+        As for :func:`cooling_curve`.
+    """
+    network = Network(rates, uvb, X, case)
+    nH = _positive("nH", nH)
+    grid = np.logspace(np.log10(T_range[0]), np.log10(T_range[1]), points)
+    net = cooling_curve(grid[:, None], nH.ravel()[None, :], z, network=network).terms.net
+    crossing = (net[:-1] < 0) & (net[1:] >= 0)
+    has = crossing.any(axis=0)
+    first = np.argmax(crossing, axis=0)
+    lo, hi = np.log(grid[first]), np.log(grid[first + 1])
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        cools = cooling_curve(np.exp(mid), nH.ravel(), z, network=network).terms.net >= 0
+        hi, lo = np.where(cools, mid, hi), np.where(cools, lo, mid)
+    return np.where(has, np.exp(0.5 * (lo + hi)), np.nan).reshape(nH.shape)
