@@ -122,3 +122,69 @@ def rates_show(rate_set, temperatures, case, fmt, output):
     if fmt == "table":
         click.echo(f"# {rs.title} (case {rs.case}): {rs.reference}", file=output)
     _emit(rows, fmt, output)
+
+
+def _parse_T_range(value: str) -> np.ndarray:
+    """``START:STOP:N`` -> N log-spaced temperatures from START to STOP [K]."""
+    parts = value.split(":")
+    try:
+        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise click.BadParameter(f"{value!r} is not START:STOP:N (e.g. 1e4:1e8:81)", param_hint="--T") from None
+    if not (0 < start < stop) or not np.isfinite(stop) or n < 2:
+        raise click.BadParameter(f"{value!r}: need 0 < START < STOP and N >= 2", param_hint="--T")
+    return np.logspace(np.log10(start), np.log10(stop), n)
+
+
+RATES_HELP = "Rate set: kwh96, hg97, abel97, or a path to a rate-set YAML file."
+UVB_HELP = ("UV background: none | kwh96 | powerlaw:J21=1,alpha=1 | treecool:PATH | "
+            "rates:G_HI,G_HeI,G_HeII,e_HI,e_HeI,e_HeII.")
+
+
+@main.command()
+@click.option("--rates", "rate_set", default="kwh96", show_default=True, help=RATES_HELP)
+@click.option("--case", type=click.Choice(["A", "B"]), default=None, help="Recombination case (default: the set's).")
+@click.option("--uvb", default="none", show_default=True, help=UVB_HELP)
+@click.option("--z", "redshift", type=click.FloatRange(min=0.0), default=0.0, show_default=True, help="Redshift.")
+@click.option("--nH", "n_H", type=click.FloatRange(min=0.0, min_open=True), default=1.0, show_default=True,
+              help="Hydrogen number density [cm^-3].")
+@click.option("--X", "X", type=click.FloatRange(0.0, 1.0, min_open=True), default=0.76, show_default=True,
+              help="Hydrogen mass fraction.")
+@click.option("--T", "T_range", default="1e4:1e8:81", show_default=True,
+              help="Temperatures START:STOP:N [K], log-spaced.")
+@click.option("--format", "fmt", type=click.Choice(["table", "csv", "json"]), default="table", show_default=True)
+@click.option("-o", "--output", type=click.File("w", atomic=True), default="-", help="Output file (default: stdout).")
+@click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None,
+              help="Also write a PNG of the curve with its per-process breakdown.")
+def curve(rate_set, case, uvb, redshift, n_H, X, T_range, fmt, output, plot_path):
+    """Equilibrium cooling curve: ionization state and every heating/cooling term vs T.
+
+    Gas is in ionization equilibrium (collisional, plus photoionization by
+    the UV background) at fixed n_H and z. Columns, in order: T [K], nH
+    [cm^-3], z, ne_over_nH, x_HI, x_HII (relative to n_H), x_HeI, x_HeII,
+    x_HeIII (relative to n_He), mu [m_H], cooling_over_nH2,
+    heating_over_nH2, net_over_nH2 [erg cm^3 s^-1; net > 0 = net cooling],
+    f_T = Lambda/(n_e n_i) [erg cm^3 s^-1], then cool_<process> and
+    heat_<process>, each divided by n_H^2.
+
+    \b
+    Examples:
+      coolkit curve --rates kwh96 --T 1e4:1e8:81 --format csv
+      coolkit curve --uvb kwh96 --z 3 --nH 1e-3 --plot curve.png
+    """
+    from .cooling_function import cooling_curve
+
+    T = _parse_T_range(T_range)
+    result = cooling_curve(T, n_H, redshift, rates=rate_set, uvb=uvb, X=X, case=case)
+    columns = result.columns()
+    if fmt == "table":
+        keep = [c for c in columns if not c.startswith(("cool_", "heat_"))]
+        columns = {k: columns[k] for k in keep}
+    rows = [{k: float(v[i]) for k, v in columns.items()} for i in range(T.size)]
+    _emit(rows, fmt, output)
+    if plot_path:
+        from .plot import plot_cooling_curve
+
+        plot_cooling_curve(result, plot_path, title=f"{rate_set}, uvb={uvb}, z={redshift:g}, nH={n_H:g} cm$^{{-3}}$")

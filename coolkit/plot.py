@@ -1,0 +1,69 @@
+"""Matplotlib figures of coolkit results (Agg backend; files written atomically)."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+
+def _figure():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def save_figure(fig, path) -> None:
+    """Save ``fig`` to ``path`` via a temporary file and a rename (never half-written)."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=f".{path.name}.", suffix=path.suffix or ".png")
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=130, bbox_inches="tight")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def plot_cooling_curve(curve, path, title: str = "") -> None:
+    """Lambda/n_H^2 vs T with the per-process breakdown, heating, and the ionization state.
+
+    Parameters
+    ----------
+    curve : coolkit.cooling_function.CoolingCurve
+        A 1D curve (one n_H, varying T).
+    path : str or Path
+        PNG to write.
+    """
+    plt = _figure()
+    cols = curve.columns()
+    T = cols["T"]
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(7, 8), sharex=True, gridspec_kw={"height_ratios": [3, 1.3]})
+    floor = 1e-30
+    for name, v in cols.items():
+        if name.startswith(("cool_", "heat_")) and np.nanmax(v) > 1e-3 * np.nanmax(cols["cooling_over_nH2"]):
+            ax.loglog(T, np.maximum(v, floor), lw=1, ls="--" if name.startswith("heat_") else "-", label=name)
+    ax.loglog(T, np.maximum(cols["cooling_over_nH2"], floor), "k", lw=2.5, label="total cooling")
+    if np.any(cols["heating_over_nH2"] > 0):
+        ax.loglog(T, np.maximum(cols["heating_over_nH2"], floor), color="firebrick", lw=2.5, label="total heating")
+    top = np.nanmax(cols["cooling_over_nH2"])
+    ax.set_ylim(top * 1e-4, top * 3)
+    ax.set_ylabel(r"$\Lambda / n_{\rm H}^2$  [erg cm$^3$ s$^{-1}$]")
+    ax.legend(fontsize=7, ncol=2, loc="lower right")
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3, which="both")
+    for name, label in [("x_HI", "HI"), ("x_HII", "HII"), ("x_HeI", "HeI"), ("x_HeII", "HeII"), ("x_HeIII", "HeIII")]:
+        ax2.semilogx(T, cols[name], label=label)
+    ax2.set_ylabel("ion fraction")
+    ax2.set_xlabel("T  [K]")
+    ax2.set_ylim(-0.02, 1.02)
+    ax2.legend(fontsize=7, ncol=5, loc="center left")
+    ax2.grid(alpha=0.3, which="both")
+    save_figure(fig, path)
+    plt.close(fig)
