@@ -1,0 +1,217 @@
+"""Exact integration of tabulated cooling (Townsend 2009, ApJS 181, 391).
+
+For a cell at fixed density the specific internal energy obeys
+``du/dt = -R(u)`` with ``R = n_H^2 (Lambda - H)/n_H^2 / rho`` the net
+cooling rate per unit mass [erg g^-1 s^-1]. The table gives R at the
+nodes ``u_i = k_B T_i / ((gamma - 1) mu_i m_H)`` (strictly increasing: T
+rises and mu falls). Between two nodes the model rate is
+
+* a power law ``|R| = |R_i| (u/u_i)^alpha_i`` when R_i and R_i+1 have the
+  same sign (Townsend 2009, eqs. 8-10: the piecewise power-law form), and
+* linear in u, ``R = b (u - u_eq)``, when they differ in sign: the segment
+  holds an equilibrium u_eq where heating balances cooling.
+
+Each segment is integrated in closed form (Townsend 2009 eqs. 24-26 in
+the "temporal evolution function" form, written here per segment with
+``log1p``/``expm1`` so that alpha -> 1 is exact): a cell walks from
+segment to segment until its time step is used up, so any dt is exact for
+the model, with no sub-cycling. Near an equilibrium the linear segment
+gives ``u(t) = u_eq + (u_0 - u_eq) exp(-b t)``: a stable equilibrium is
+approached and never crossed. The table's temperature floor and ceiling
+are absorbing: a cell reaching ``T_min`` (cooling) or ``T_max`` (heating)
+stays there.
+
+Per-cell tables are interpolated linearly in log10 n_H between the two
+bracketing density rows (the redshift is fixed per call); the kernels are
+compiled with numba and loop over cells (the benchmark in
+``benchmarks/bench_cooling.py`` measures the gain over numpy).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from . import constants
+
+_K_OVER_MH = constants.k_B / constants.m_H
+#: |1 - alpha| below which a power-law segment is integrated as alpha = 1.
+_ALPHA_ONE = 1e-12
+
+
+@numba.njit(cache=True, inline="always")
+def _row(lognH_axis, lognH):
+    """Index j and weight w of lognH between rows j and j+1 (clamped to the axis)."""
+    n = lognH_axis.size
+    if n == 1:
+        return 0, 0.0
+    if lognH <= lognH_axis[0]:
+        return 0, 0.0
+    if lognH >= lognH_axis[n - 1]:
+        return n - 2, 1.0
+    j = np.searchsorted(lognH_axis, lognH) - 1
+    w = (lognH - lognH_axis[j]) / (lognH_axis[j + 1] - lognH_axis[j])
+    return j, w
+
+
+@numba.njit(cache=True, inline="always")
+def _node(i, j, w, T_nodes, net, mu, nH2_over_rho, u_factor):
+    """(u_i, R_i) of node i for a cell between density rows j, j+1 with weight w."""
+    j2 = min(j + 1, net.shape[0] - 1)
+    n_i = (1.0 - w) * net[j, i] + w * net[j2, i]
+    mu_i = (1.0 - w) * mu[j, i] + w * mu[j2, i]
+    return u_factor * T_nodes[i] / mu_i, nH2_over_rho * n_i
+
+
+@numba.njit(cache=True)
+def _segment(u, i, j, w, T_nodes, net, mu, nH2_over_rho, u_factor):
+    """Index i with u_i <= u < u_{i+1} (binary search over lazily evaluated nodes)."""
+    lo, hi = 0, T_nodes.size - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        u_mid, _ = _node(mid, j, w, T_nodes, net, mu, nH2_over_rho, u_factor)
+        if u_mid <= u:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+@numba.njit(cache=True)
+def _rate_in_segment(u, ua, Ra, ub, Rb):
+    """Model rate R(u) for ua <= u <= ub."""
+    if Ra == 0.0 or Rb == 0.0 or (Ra > 0.0) != (Rb > 0.0):
+        return Ra + (Rb - Ra) * (u - ua) / (ub - ua)
+    alpha = math.log(Rb / Ra) / math.log(ub / ua)
+    return Ra * (u / ua) ** alpha
+
+
+@numba.njit(cache=True)
+def _advance(u0, dt, lognH, rho, T_nodes, lognH_axis, net, mu, u_factor):
+    """Exact u after dt for one cell (see module docstring)."""
+    j, w = _row(lognH_axis, lognH)
+    nH2_over_rho = 10.0 ** (2.0 * lognH) / rho
+    n = T_nodes.size
+    u_min, R_min = _node(0, j, w, T_nodes, net, mu, nH2_over_rho, u_factor)
+    u_max, R_max = _node(n - 1, j, w, T_nodes, net, mu, nH2_over_rho, u_factor)
+    u = min(max(u0, u_min), u_max)
+    t_left = dt
+    i = _segment(u, 0, j, w, T_nodes, net, mu, nH2_over_rho, u_factor)
+    while t_left > 0.0:
+        ua, Ra = _node(i, j, w, T_nodes, net, mu, nH2_over_rho, u_factor)
+        ub, Rb = _node(i + 1, j, w, T_nodes, net, mu, nH2_over_rho, u_factor)
+        R = _rate_in_segment(u, ua, Ra, ub, Rb)
+        if R == 0.0:
+            return u
+        cooling = R > 0.0
+        if Ra == 0.0 or Rb == 0.0 or (Ra > 0.0) != (Rb > 0.0):
+            # linear segment: du/dt = -b (u - u_eq)
+            b = (Rb - Ra) / (ub - ua)
+            u_eq = ua - Ra / b
+            if b > 0.0:
+                t_edge = math.inf  # stable equilibrium inside the segment: approached, never crossed
+            else:
+                edge = ua if cooling else ub
+                t_edge = -math.log((edge - u_eq) / (u - u_eq)) / b
+            if t_left < t_edge:
+                return u_eq + (u - u_eq) * math.exp(-b * t_left)
+        else:
+            alpha = math.log(Rb / Ra) / math.log(ub / ua)
+            edge = ua if cooling else ub
+            one_m_alpha = 1.0 - alpha
+            log_ratio = math.log(edge / u)
+            s_per_t = abs(R) / u  # dimensionless time unit of this segment
+            if abs(one_m_alpha) < _ALPHA_ONE:
+                s_edge = abs(log_ratio)
+            elif cooling:
+                s_edge = -math.expm1(one_m_alpha * log_ratio) / one_m_alpha
+            else:
+                s_edge = math.expm1(one_m_alpha * log_ratio) / one_m_alpha
+            t_edge = s_edge / s_per_t
+            if t_left < t_edge:
+                s = t_left * s_per_t
+                if abs(one_m_alpha) < _ALPHA_ONE:
+                    return u * math.exp(-s if cooling else s)
+                arg = -one_m_alpha * s if cooling else one_m_alpha * s
+                return u * math.exp(math.log1p(arg) / one_m_alpha)
+        t_left -= t_edge
+        if cooling:
+            if i == 0:
+                return u_min  # the table's temperature floor
+            u = ua
+            i -= 1
+        else:
+            if i + 1 == n - 1:
+                return u_max  # the table's temperature ceiling
+            u = ub
+            i += 1
+    return u
+
+
+@numba.njit(cache=True)
+def _advance_all(u0, dt, lognH, rho, T_nodes, lognH_axis, net, mu, u_factor, out):
+    for k in range(u0.size):
+        out[k] = _advance(u0[k], dt[k], lognH[k], rho[k], T_nodes, lognH_axis, net, mu, u_factor)
+
+
+@numba.njit(cache=True)
+def _rate_all(u0, lognH, rho, T_nodes, lognH_axis, net, mu, u_factor, out_R, out_T):
+    n = T_nodes.size
+    for k in range(u0.size):
+        j, w = _row(lognH_axis, lognH[k])
+        nH2_over_rho = 10.0 ** (2.0 * lognH[k]) / rho[k]
+        u_min, _ = _node(0, j, w, T_nodes, net, mu, nH2_over_rho, u_factor)
+        u_max, _ = _node(n - 1, j, w, T_nodes, net, mu, nH2_over_rho, u_factor)
+        u = min(max(u0[k], u_min), u_max)
+        i = _segment(u, 0, j, w, T_nodes, net, mu, nH2_over_rho, u_factor)
+        ua, Ra = _node(i, j, w, T_nodes, net, mu, nH2_over_rho, u_factor)
+        ub, Rb = _node(i + 1, j, w, T_nodes, net, mu, nH2_over_rho, u_factor)
+        out_R[k] = _rate_in_segment(u, ua, Ra, ub, Rb)
+        # T between nodes: log-linear in u (exact at the nodes)
+        f = math.log(u / ua) / math.log(ub / ua)
+        out_T[k] = T_nodes[i] * (T_nodes[i + 1] / T_nodes[i]) ** f
+
+
+class ExactIntegrator:
+    """Exact (Townsend 2009) energy update and model rates for one table at one redshift.
+
+    Parameters
+    ----------
+    T : ndarray, shape (NT,)
+        Temperature nodes [K], strictly increasing.
+    lognH : ndarray, shape (NN,)
+        log10 n_H rows [cm^-3], strictly increasing.
+    net_over_nH2 : ndarray, shape (NN, NT)
+        Net cooling (cooling - heating) / n_H^2 [erg cm^3 s^-1] at each node.
+    mu : ndarray, shape (NN, NT)
+        Mean molecular weight [m_H] at each node.
+    gamma : float
+        Adiabatic index.
+    """
+
+    def __init__(self, T, lognH, net_over_nH2, mu, gamma=5.0 / 3.0):
+        self.T = np.ascontiguousarray(T, dtype=float)
+        self.lognH = np.ascontiguousarray(lognH, dtype=float)
+        self.net = np.ascontiguousarray(net_over_nH2, dtype=float)
+        self.mu = np.ascontiguousarray(mu, dtype=float)
+        if self.net.shape != (self.lognH.size, self.T.size) or self.mu.shape != self.net.shape:
+            raise ValueError(f"net_over_nH2 and mu must have shape (len(lognH), len(T)) = "
+                             f"{(self.lognH.size, self.T.size)}; got {self.net.shape}, {self.mu.shape}")
+        if np.any(np.diff(self.T) <= 0) or np.any(np.diff(self.lognH) <= 0) or self.T.size < 2:
+            raise ValueError("T and lognH nodes must be strictly increasing (and at least 2 T nodes)")
+        self.u_factor = _K_OVER_MH / (gamma - 1.0)
+        self.gamma = gamma
+
+    def advance(self, u, dt, nH, rho) -> np.ndarray:
+        """Specific internal energy [erg g^-1] after dt [s] at fixed density (1D float arrays)."""
+        out = np.empty_like(u)
+        _advance_all(u, dt, np.log10(nH), rho, self.T, self.lognH, self.net, self.mu, self.u_factor, out)
+        return out
+
+    def rate_and_temperature(self, u, nH, rho) -> tuple[np.ndarray, np.ndarray]:
+        """Model net cooling rate per mass R(u) [erg g^-1 s^-1] and temperature T(u) [K]."""
+        R, T = np.empty_like(u), np.empty_like(u)
+        _rate_all(u, np.log10(nH), rho, self.T, self.lognH, self.net, self.mu, self.u_factor, R, T)
+        return R, T
