@@ -188,3 +188,42 @@ def curve(rate_set, case, uvb, redshift, n_H, X, T_range, fmt, output, plot_path
         from .plot import plot_cooling_curve
 
         plot_cooling_curve(result, plot_path, title=f"{rate_set}, uvb={uvb}, z={redshift:g}, nH={n_H:g} cm$^{{-3}}$")
+
+
+@main.command()
+@click.argument("problems", nargs=-1)
+@click.option("--solver", type=click.Choice(["grid", "sph", "both"]), default="both", show_default=True,
+              help="Which 1D hydro solver(s) to run.")
+@click.option("--N", "N", type=click.IntRange(min=8), default=None, help="Resolution (cells or particles).")
+@click.option("--out", type=click.Path(file_okay=False), default="validation-report", show_default=True,
+              help="Output folder for JSON, CSV, PNG and report.md.")
+def validate(problems, solver, N, out):
+    """Run the standard hydro test problems with coolkit cooling and write a report.
+
+    PROBLEMS: names from the list below, or 'all' (default). Each problem and
+    solver writes OUT/<problem>_<solver>.json (metrics), .csv (final profile)
+    and .png (comparison with the exact or reference answer); OUT/report.md
+    summarises everything.
+
+    \b
+    Example:
+      coolkit validate sod sedov --solver both --out report/
+    """
+    from .validation import PROBLEMS, run
+
+    unknown = [p for p in problems if p != "all" and p not in PROBLEMS]
+    if unknown:
+        raise click.BadParameter(f"unknown problem(s) {', '.join(unknown)}; choose from all, {', '.join(PROBLEMS)}",
+                                 param_hint="PROBLEMS")
+    run(problems or ("all",), solver=solver, N=N, out=out)
+    click.echo(f"report written to {out}/report.md")
+
+
+def _register_subcommands() -> None:
+    """Sub-command groups that live with the layer they drive."""
+    from .tables.cli import table
+
+    main.add_command(table)
+
+
+_register_subcommands()

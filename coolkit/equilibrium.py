@@ -186,5 +186,5 @@ def _positive(name: str, value) -> np.ndarray:
     bad = ~(np.isfinite(a) & (a > 0))
     if bad.any():
         i = int(np.flatnonzero(bad.ravel())[0])
-        raise ValueError(f"{name}[{i}] = {a.ravel()[i]!r} is invalid: must be finite and > 0")
+        raise ValueError(f"{name}[{i}] = {float(a.ravel()[i])!r} is invalid: must be finite and > 0")
     return a

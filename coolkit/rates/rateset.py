@@ -226,7 +226,7 @@ def _check_temperature(T) -> np.ndarray:
     bad = ~(np.isfinite(T) & (T > 0))
     if bad.any():
         i = int(np.flatnonzero(bad.ravel())[0])
-        raise ValueError(f"T[{i}] = {T.ravel()[i]!r} K is invalid: temperatures must be finite and > 0")
+        raise ValueError(f"T[{i}] = {float(T.ravel()[i])!r} K is invalid: temperatures must be finite and > 0")
     return T
 
 

@@ -1,0 +1,393 @@
+"""The object a hydro code holds: configure once, then call on arrays of cells.
+
+>>> from coolkit import Cooling
+>>> c = Cooling(rates="abel97", mode="table", table="cooling.h5")   # doctest: +SKIP
+>>> c.solve(density, internal_energy, dt)                             # doctest: +SKIP
+
+Quantities are in the configured :class:`~coolkit.units.CodeUnits`
+(CGS by default): ``density`` is the gas mass density, ``internal_energy``
+the specific internal energy, ``species`` a dict of species *mass*
+densities keyed ``HI, HII, HeI, HeII, HeIII, e`` (``e`` holds n_e m_H, and
+He species are 4 m_H n_He*, as in Grackle). Arrays of any shape; every
+argument is validated before anything is computed, so a bad call raises
+``ValueError`` naming the argument, the first bad index and value, and
+leaves every array untouched.
+
+Modes
+-----
+``network``
+    Non-equilibrium: species and energy advanced together by coolkit's
+    implicit solver (:mod:`coolkit.solvers`); ``species`` is required.
+``table``
+    Equilibrium cooling from a :class:`~coolkit.tables.CoolingTable` (a file
+    path or an object), integrated exactly over any dt (Townsend 2009,
+    ApJS 181, 391; :mod:`coolkit.exact_integration`) at fixed density.
+
+Heating hooks
+-------------
+``heating`` (volumetric, erg cm^-3 s^-1) and ``specific_heating``
+(erg g^-1 s^-1): a number or a callable ``f(density_cgs, u_cgs)`` returning
+an array, evaluated at the start of the step. In ``table`` mode the hook
+is applied by Strang splitting around the exact cooling step (half the
+heating, exact cooling over dt, the other half), second order in dt; in
+``network`` mode it is part of the implicit energy equation.
+
+Thread safety: a ``Cooling`` object holds no mutable state after
+construction; calls from several threads at once are safe.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import constants, species as _species
+from .exact_integration import ExactIntegrator
+from .units import CodeUnits
+
+SPECIES_KEYS = ("HI", "HII", "HeI", "HeII", "HeIII", "e")
+#: Mass per particle of each species in m_H, in the species-density convention (Grackle's).
+_MASS_IN_MH = {"HI": 1.0, "HII": 1.0, "HeI": 4.0, "HeII": 4.0, "HeIII": 4.0, "e": 1.0}
+MODES = ("network", "table")
+BAD_INPUT = ("raise", "floor")
+
+
+class Cooling:
+    """Heating, cooling and chemistry of primordial gas for a hydro code.
+
+    Parameters
+    ----------
+    rates : str or path
+        Rate set (network mode): ``kwh96``, ``hg97``, ``abel97`` or a YAML file.
+    uvb : None, str or UVB
+        UV background (network mode), see :func:`coolkit.rates.uvb.parse_uvb`.
+    redshift : float
+        Redshift (UV background, CMB; table interpolation in z).
+    X : float
+        Hydrogen mass fraction (network mode; table mode uses the table's).
+    mode : {"network", "table"}
+    units : CodeUnits, optional
+        Code units; None means CGS.
+    table : str, path or CoolingTable
+        The equilibrium table (table mode).
+    gamma : float
+        Adiabatic index of the gas (default 5/3).
+    case : {"A", "B"}, optional
+        Recombination case (network mode).
+    heating, specific_heating : float or callable, optional
+        User heating terms (see module docstring).
+    bad_input : {"raise", "floor"}
+        ``raise`` (default): non-positive density or energy raises. ``floor``:
+        they are replaced by ``density_floor`` / ``energy_floor`` (code units).
+        NaN and inf always raise.
+    density_floor, energy_floor : float
+        Floors used with ``bad_input="floor"``.
+    out_of_range : {"raise", "clip", "clip-and-warn"}
+        Table mode: n_H or z outside the table.
+    """
+
+    def __init__(self, rates="kwh96", uvb=None, redshift: float = 0.0, X: float = 0.76, mode: str = "network",
+                 units: CodeUnits | None = None, table=None, gamma: float = 5.0 / 3.0, case: str | None = None,
+                 heating=None, specific_heating=None, bad_input: str = "raise", density_floor: float = 0.0,
+                 energy_floor: float = 0.0, out_of_range: str = "raise"):
+        if mode not in MODES:
+            raise ValueError(f"mode={mode!r} is invalid; accepted: {', '.join(MODES)}")
+        if bad_input not in BAD_INPUT:
+            raise ValueError(f"bad_input={bad_input!r} is invalid; accepted: {', '.join(BAD_INPUT)}")
+        if not (np.isfinite(gamma) and gamma > 1.0):
+            raise ValueError(f"gamma={gamma!r} must be a finite number > 1")
+        self.redshift = _finite_scalar("redshift", redshift, lo=0.0)
+        self.mode = mode
+        self.units = units or CodeUnits.cgs()
+        self.gamma = float(gamma)
+        self.heating = heating
+        self.specific_heating = specific_heating
+        self.bad_input = bad_input
+        self.density_floor = float(density_floor)
+        self.energy_floor = float(energy_floor)
+        if bad_input == "floor" and not (self.density_floor > 0 and self.energy_floor > 0):
+            raise ValueError("bad_input='floor' needs density_floor > 0 and energy_floor > 0 (code units)")
+        if mode == "table":
+            if table is None:
+                raise ValueError("mode='table' needs table= (a CoolingTable or the path of one)")
+            self._init_table(table, out_of_range)
+        else:
+            from .network import Network
+
+            from .solvers.fast import FastSolver
+
+            self.network = Network(rates, uvb, X, case)
+            self.X = self.network.X
+            self.y = self.network.y
+            self._solver = FastSolver(self.network)
+
+    # ------------------------------------------------------------- set-up
+    def _init_table(self, table, out_of_range):
+        from .tables import CoolingTable
+        from .tables.interpolate import check_policy
+
+        self.out_of_range = check_policy(out_of_range)
+        self.table = table if isinstance(table, CoolingTable) else CoolingTable.load(table)
+        if self.table.kind != "equilibrium":
+            raise ValueError(f"table kind is {self.table.kind!r}; mode='table' needs an equilibrium table")
+        self.X = self.table.X
+        self.y = _species.helium_ratio(self.X)
+        z_axis = self.table.z
+        z = self.redshift
+        if z_axis.size == 1 or z <= z_axis[0] or z >= z_axis[-1]:
+            if z_axis.size > 1 and not (z_axis[0] <= z <= z_axis[-1]):
+                self._out_of_range("redshift", z, (z_axis[0], z_axis[-1]))
+            k, w = (0, 0.0) if (z_axis.size == 1 or z <= z_axis[0]) else (z_axis.size - 2, 1.0)
+        else:
+            k = int(np.searchsorted(z_axis, z) - 1)
+            w = (z - z_axis[k]) / (z_axis[k + 1] - z_axis[k])
+        k2 = min(k + 1, z_axis.size - 1)
+        data = self.table.arrays(["net_over_nH2", "mu"])
+        at_z = {name: (1.0 - w) * v[:, k, :] + w * v[:, k2, :] for name, v in data.items()}
+        self._exact = ExactIntegrator(self.table.T, self.table.axes["log10_nH"], at_z["net_over_nH2"], at_z["mu"],
+                                      self.gamma)
+
+    def _out_of_range(self, name, value, bounds):
+        if self.out_of_range == "raise":
+            raise ValueError(f"{name} = {value!r} is outside the table range [{bounds[0]:g}, {bounds[1]:g}]")
+        if self.out_of_range == "clip-and-warn":
+            import warnings
+
+            warnings.warn(f"{name} = {value!r} is outside the table range; clipped", RuntimeWarning, stacklevel=3)
+
+    # -------------------------------------------------------- conversions
+    def _cgs_state(self, density, internal_energy, species=None):
+        """Validated proper CGS density and energy arrays (copies), and species mass densities."""
+        rho = self._checked("density", density, self.density_floor) * self.units.density_cgs
+        u = self._checked("internal_energy", internal_energy, self.energy_floor) * self.units.specific_energy_cgs
+        if rho.shape != u.shape:
+            raise ValueError(f"density has shape {rho.shape} but internal_energy has shape {u.shape}; they must match")
+        sp = None
+        if species is not None:
+            sp = self._checked_species(species, rho.shape)
+        return rho, u, sp
+
+    def _checked(self, name, value, floor):
+        try:
+            from astropy import units as au
+
+            if isinstance(value, au.Quantity):
+                target = {"density": au.g / au.cm**3, "internal_energy": au.erg / au.g}[name]
+                scale = {"density": self.units.density_cgs, "internal_energy": self.units.specific_energy_cgs}[name]
+                value = value.to_value(target) / scale
+        except ImportError:  # pragma: no cover
+            pass
+        a = np.array(value, dtype=float, copy=True)
+        finite = np.isfinite(a)
+        if not finite.all():
+            i = int(np.flatnonzero(~finite.ravel())[0])
+            raise ValueError(f"{name}[{i}] = {float(a.ravel()[i])!r} is not finite")
+        bad = a <= 0
+        if bad.any():
+            if self.bad_input == "floor":
+                a[bad] = floor
+            else:
+                i = int(np.flatnonzero(bad.ravel())[0])
+                raise ValueError(f"{name}[{i}] = {float(a.ravel()[i])!r} must be > 0 "
+                                 "(or use bad_input='floor' with a floor value)")
+        return a
+
+    def _checked_species(self, species, shape):
+        if not isinstance(species, dict):
+            raise TypeError(f"species must be a dict keyed {', '.join(SPECIES_KEYS)}; got {type(species).__name__}")
+        missing = [k for k in SPECIES_KEYS if k not in species]
+        if missing:
+            raise ValueError(f"species is missing {', '.join(missing)} (needs {', '.join(SPECIES_KEYS)})")
+        out = {}
+        for key in SPECIES_KEYS:
+            a = np.array(species[key], dtype=float, copy=True)
+            if a.shape != shape:
+                raise ValueError(f"species[{key!r}] has shape {a.shape}; density has shape {shape}")
+            bad = ~np.isfinite(a) | (a < 0)
+            if bad.any():
+                i = int(np.flatnonzero(bad.ravel())[0])
+                raise ValueError(f"species[{key!r}][{i}] = {float(a.ravel()[i])!r} must be finite and >= 0")
+            out[key] = a * self.units.density_cgs
+        return out
+
+    def _dt_cgs(self, dt, shape):
+        d = np.broadcast_to(np.asarray(dt, dtype=float), shape)
+        bad = ~np.isfinite(d) | (d < 0)
+        if bad.any():
+            i = int(np.flatnonzero(bad.ravel())[0])
+            raise ValueError(f"dt[{i}] = {float(d.ravel()[i])!r} must be finite and >= 0")
+        return d * self.units.time
+
+    def _nH(self, rho, sp):
+        if sp is not None:
+            return (sp["HI"] + sp["HII"]) / constants.m_H
+        return self.X * rho / constants.m_H
+
+    def _abundances(self, sp, nH):
+        from .network import Abundances
+
+        return Abundances(*(sp[k] / (_MASS_IN_MH[k] * constants.m_H) / nH for k in SPECIES_KEYS))
+
+    def _check_nH_range(self, nH):
+        lo, hi = self.table.nH[0], self.table.nH[-1]
+        outside = (nH < lo * (1 - 1e-12)) | (nH > hi * (1 + 1e-12))
+        if outside.any():
+            i = int(np.flatnonzero(outside.ravel())[0])
+            self._out_of_range(f"n_H[{i}]", float(nH.ravel()[i]), (lo, hi))
+
+    def _user_heating(self, rho, u):
+        """User heating per unit mass [erg g^-1 s^-1] at (rho, u) (CGS)."""
+        total = np.zeros_like(u)
+        for hook, per_volume in ((self.heating, True), (self.specific_heating, False)):
+            if hook is None:
+                continue
+            h = np.broadcast_to(np.asarray(hook(rho, u) if callable(hook) else hook, dtype=float), u.shape)
+            total = total + (h / rho if per_volume else h)
+        return total
+
+    # ---------------------------------------------------------------- API
+    def solve(self, density, internal_energy, dt, species=None, out=None):
+        """Advance the specific internal energy (and species in network mode) over dt.
+
+        Parameters
+        ----------
+        density, internal_energy : array_like
+            Mass density and specific internal energy (code units), same shape.
+        dt : float or array_like
+            Time step (code units), >= 0; dt = 0 returns the input exactly.
+        species : dict, optional
+            Species mass densities (required in network mode), updated in place.
+        out : ndarray, optional
+            Where to write the new internal energy; default: ``internal_energy``
+            itself, in place (it must then be a float ndarray).
+
+        Returns
+        -------
+        ndarray
+            The new specific internal energy (``out`` or ``internal_energy``).
+        """
+        rho, u, sp = self._cgs_state(density, internal_energy, species)
+        dt_s = self._dt_cgs(dt, u.shape)
+        target = internal_energy if out is None else out
+        if not isinstance(target, np.ndarray) or target.dtype != float or target.shape != u.shape:
+            raise ValueError("internal_energy (or out=) must be a float64 ndarray of the cells' shape to be updated "
+                             "in place")
+        if self.mode == "table":
+            u_new = self._solve_table(rho, u, dt_s, sp)
+            new_species = None
+        else:
+            if sp is None:
+                raise ValueError("mode='network' needs species= (dict of species mass densities)")
+            u_new, new_species = self._solve_network(rho, u, dt_s, sp)
+        u_new = np.where(dt_s == 0, u, u_new)
+        target[...] = u_new / self.units.specific_energy_cgs
+        if new_species is not None:
+            for key in SPECIES_KEYS:
+                species[key][...] = np.where(dt_s == 0, sp[key], new_species[key]) / self.units.density_cgs
+        return target
+
+    def _solve_table(self, rho, u, dt, sp):
+        nH = self._nH(rho, sp)
+        self._check_nH_range(nH)
+        shape = u.shape
+        flat = [a.ravel() for a in (u, dt, nH, rho)]
+        if self.heating is None and self.specific_heating is None:
+            return self._exact.advance(*flat).reshape(shape)
+        u_f, dt_f, nH_f, rho_f = flat
+        half = 0.5 * dt_f
+        u_f = np.maximum(u_f + half * self._user_heating(rho_f, u_f), u_f * 1e-12)
+        u_f = self._exact.advance(u_f, dt_f, nH_f, rho_f)
+        u_f = np.maximum(u_f + half * self._user_heating(rho_f, u_f), u_f * 1e-12)
+        return u_f.reshape(shape)
+
+    def _solve_network(self, rho, u, dt, sp):
+        nH = self._nH(rho, sp)
+        x = self._abundances(sp, nH)
+        heating = None
+        if self.heating is not None or self.specific_heating is not None:
+            heating = rho * self._user_heating(rho, u)
+        result = self._solver.advance(dt, nH, x, u=u, z=self.redshift, heating=heating)
+        new = {k: getattr(result.x, k) * result.n_H * _MASS_IN_MH[k] * constants.m_H for k in SPECIES_KEYS}
+        return result.u, new
+
+    def cooling_time(self, density, internal_energy, species=None):
+        """Cooling time ``u / (du/dt)_net`` (code time units): > 0 net cooling, < 0 net heating."""
+        rho, u, sp = self._cgs_state(density, internal_energy, species)
+        rate = self._net_rate(rho, u, sp)
+        with np.errstate(divide="ignore"):
+            return u / rate / self.units.time
+
+    def _net_rate(self, rho, u, sp):
+        """Net cooling rate per unit mass [erg g^-1 s^-1] (cooling - heating, incl. user heating)."""
+        if self.mode == "table":
+            nH = self._nH(rho, sp)
+            self._check_nH_range(nH)
+            R, _ = self._exact.rate_and_temperature(u.ravel(), nH.ravel(), rho.ravel())
+            R = R.reshape(u.shape)
+        else:
+            if sp is None:
+                raise ValueError("mode='network' needs species=")
+            nH = self._nH(rho, sp)
+            x = self._abundances(sp, nH)
+            T = self._temperature_from(u, x)
+            R = self.network.heating_cooling(T, nH, x, self.redshift).net / rho
+        return R - self._user_heating(rho, u)
+
+    def _temperature_from(self, u, x):
+        mu = _species.mean_molecular_weight(x.e, x.HeI + x.HeII + x.HeIII)
+        return (self.gamma - 1.0) * mu * constants.m_H * u / constants.k_B
+
+    def temperature(self, density, internal_energy, species=None):
+        """Gas temperature [K] (network: from the species; table: equilibrium mu(T) of the table)."""
+        rho, u, sp = self._cgs_state(density, internal_energy, species)
+        if self.mode == "table" and sp is None:
+            nH = self._nH(rho, sp)
+            self._check_nH_range(nH)
+            _, T = self._exact.rate_and_temperature(u.ravel(), nH.ravel(), rho.ravel())
+            return T.reshape(u.shape)
+        if sp is None:
+            raise ValueError("mode='network' needs species=")
+        return self._temperature_from(u, self._abundances(sp, self._nH(rho, sp)))
+
+    def mean_molecular_weight(self, density, internal_energy, species=None):
+        """Mean molecular weight [m_H]: ``k_B T / ((gamma - 1) m_H u)``."""
+        rho, u, sp = self._cgs_state(density, internal_energy, species)
+        T = self.temperature(density, internal_energy, species)
+        return constants.k_B * T / ((self.gamma - 1.0) * constants.m_H * u)
+
+    def pressure(self, density, internal_energy):
+        """Ideal-gas pressure ``(gamma - 1) rho u`` (code units)."""
+        rho, u, _ = self._cgs_state(density, internal_energy)
+        return (self.gamma - 1.0) * rho * u / (self.units.density_cgs * self.units.specific_energy_cgs)
+
+    def equilibrium_species(self, density, internal_energy):
+        """Species mass densities (code units) of ionization equilibrium at (density, internal_energy).
+
+        T and the equilibrium state are found together: ``u = k_B T / ((gamma-1) mu(T) m_H)``
+        is increasing in T, so T is bracketed in [1 K, 1e10 K] and bisected in
+        log T (55 steps: relative precision 1e-15 in T).
+        """
+        from .equilibrium import solve_equilibrium
+        from .network import Network
+
+        rho, u, _ = self._cgs_state(density, internal_energy)
+        net = self.network if self.mode == "network" else Network("kwh96", None, self.X)
+        nH = self.X * rho / constants.m_H
+        photo = net.photo_rates(self.redshift)
+        lo, hi = np.zeros_like(u), np.full_like(u, 10.0 * np.log(10.0))
+        for _ in range(55):
+            mid = 0.5 * (lo + hi)
+            x = solve_equilibrium(net, np.exp(mid), nH, photo).x
+            too_hot = self._temperature_from(u, x) < np.exp(mid)
+            hi, lo = np.where(too_hot, mid, hi), np.where(too_hot, lo, mid)
+        x = solve_equilibrium(net, np.exp(0.5 * (lo + hi)), nH, photo).x
+        return {k: getattr(x, k) * nH * _MASS_IN_MH[k] * constants.m_H / self.units.density_cgs for k in SPECIES_KEYS}
+
+
+def _finite_scalar(name: str, value, lo: float = -np.inf) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r} is not a number") from None
+    if not (np.isfinite(v) and v >= lo):
+        raise ValueError(f"{name} = {value!r} must be finite and >= {lo:g}")
+    return v

@@ -1,0 +1,17 @@
+"""coolkit's 1D hydro test harness (a client of the public ``coolkit.Cooling`` API).
+
+Modules, one job each: :mod:`.euler` (variables, fluxes), :mod:`.riemann`
+(exact solver, Toro ch. 4), :mod:`.hllc`, :mod:`.limiters`, :mod:`.grid`
+(MUSCL-Hancock/HLLC and Richtmyer Lax-Wendroff), :mod:`.kernel`,
+:mod:`.neighbours`, :mod:`.sph`, :mod:`.fluid` (source-term protocol),
+:mod:`.gravity` (planar self-gravity), :mod:`.cooling_source` (operator-split
+cooling through ``coolkit.Cooling``), :mod:`.frames` (code units,
+supercomoving EdS), :mod:`.sedov`, :mod:`.zeldovich`, :mod:`.field`
+(thermal-instability growth rates), :mod:`.analytic_cooling`.
+"""
+
+from .grid import GridSolver
+from .riemann import solve as solve_riemann
+from .sph import SPHSolver
+
+__all__ = ["GridSolver", "SPHSolver", "solve_riemann"]

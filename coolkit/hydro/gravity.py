@@ -1,0 +1,70 @@
+"""Planar (1D) self-gravity of slabs, shared by the grid and SPH solvers.
+
+In 1D the Poisson equation ``d2 phi/dx2 = 4 pi G (rho - rho_bar)`` integrates
+once to ``g(x) = -4 pi G [M(<x) - rho_bar (x - x_0)] + C`` with ``M(<x)`` the
+mass per unit area to the left of ``x`` (Gauss's law for infinite sheets,
+e.g. Binney & Tremaine 2008, *Galactic Dynamics*, 2nd ed., section 2.1).
+
+* periodic boxes: ``rho_bar`` is the box mean (the Jeans swindle made exact by
+  periodicity) and ``C`` is fixed by requiring zero net force,
+  ``sum_i m_i g_i = 0``, which conserves momentum exactly;
+* isolated mass distributions: ``rho_bar = 0`` and, for sheets,
+  ``g(x) = -2 pi G [M(<x) - M(>x)]``.
+
+Each element feels half of its own mass on either side (self-force zero).
+With a scale factor ``a(t)`` the coupling becomes ``4 pi G a`` (the
+supercomoving Poisson equation, see :mod:`coolkit.hydro.frames`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .checks import positive
+
+
+class PlanarGravity:
+    """Source term: 1D self-gravity kick ``v += g dt``.
+
+    Parameters
+    ----------
+    G : float
+        Gravitational constant in code units (> 0).
+    scale_factor : callable or None
+        ``a(t)``; the coupling is ``4 pi G a(t)`` (supercomoving frame).
+        None means ``a = 1``.
+    cfl : float
+        Step limit ``dt <= cfl sqrt(dx_min / max|g|)`` (free-fall across the
+        smallest spacing).
+    """
+
+    def __init__(self, G: float, scale_factor=None, cfl: float = 0.3):
+        self.G = positive("G", G)
+        self.scale_factor = scale_factor
+        self.cfl = positive("cfl", cfl)
+
+    def max_dt(self, fluid, t):
+        g = np.max(np.abs(self.acceleration(fluid.x, fluid.mass, fluid.box, fluid.periodic, t)))
+        dx = fluid.dx if fluid.dx is not None else np.min(np.diff(np.sort(fluid.x)))
+        return self.cfl * np.sqrt(dx / g) if g > 0 else np.inf
+
+    def acceleration(self, x, mass, box, periodic, t=0.0):
+        """Gravitational acceleration at each element (any ordering of ``x``)."""
+        a = 1.0 if self.scale_factor is None else self.scale_factor(t)
+        coupling = 4.0 * np.pi * self.G * a
+        order = np.argsort(x, kind="stable")
+        xs, ms = x[order], mass[order]
+        m_left = np.cumsum(ms) - 0.5 * ms
+        m_tot = ms.sum()
+        if periodic:
+            rho_bar = m_tot / (box[1] - box[0])
+            gs = -coupling * (m_left - rho_bar * (xs - box[0]))
+            gs -= np.dot(ms, gs) / m_tot
+        else:
+            gs = -0.5 * coupling * (2.0 * m_left - m_tot)
+        g = np.empty_like(gs)
+        g[order] = gs
+        return g
+
+    def apply(self, fluid, t, dt):
+        fluid.v += dt * self.acceleration(fluid.x, fluid.mass, fluid.box, fluid.periodic, t)

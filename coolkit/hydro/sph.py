@@ -1,0 +1,299 @@
+"""1D smoothed particle hydrodynamics (SPH) solver.
+
+Equations (Monaghan 1992, ARA&A 30, 543, sections 2-4; Price 2012, J. Comput.
+Phys. 231, 759, sections 2-4), with the symmetrised kernel gradient
+``gW_ij = (W'(r_ij, h_i) + W'(r_ij, h_j))/2 * sign(x_i - x_j)`` (Hernquist &
+Katz 1989, ApJS 70, 419):
+
+* density by summation, ``rho_i = sum_j m_j W(x_ij, h_i)``, with
+  ``h_i = eta m_i / rho_i`` solved by Newton-Raphson (Price 2012, section 2.5);
+* momentum, ``dv_i/dt = -sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij) gW_ij``
+  (Monaghan 1992, eq. 3.3);
+* internal energy, ``du_i/dt = sum_j m_j (P_i/rho_i^2 + Pi_ij/2) v_ij gW_ij``
+  (Monaghan 1992, eq. 3.5 form), which with the momentum equation conserves
+  total energy exactly;
+* artificial viscosity ``Pi_ij = -alpha_ij v_sig w_ij / (2 rho_ij)`` for
+  approaching pairs, ``w_ij = v_ij . x_hat_ij < 0``, signal speed
+  ``v_sig = c_i + c_j - beta w_ij`` (Monaghan 1997, J. Comput. Phys. 136,
+  298, section 4), ``alpha_ij = (alpha_i + alpha_j)/2``, ``rho_ij`` the mean;
+* viscosity switch, ``d alpha_i/dt = -(alpha_i - alpha_min) l c_i / h_i +
+  max(-div v_i, 0) (alpha_max - alpha_i)`` (Morris & Monaghan 1997, J.
+  Comput. Phys. 136, 41, eq. 10, with the ``(alpha_max - alpha)`` source
+  factor of Rosswog et al. 2000, A&A 360, 171), integrated implicitly;
+* optional artificial conductivity ``du_i/dt += sum_j m_j alpha_u v_sig^u
+  (u_i - u_j)/rho_ij W'_ij`` with ``v_sig^u = sqrt(|P_i - P_j|/rho_ij)``
+  (Price 2008, J. Comput. Phys. 227, 10040, eqs. 28-30);
+* kick-drift-kick leapfrog (Price 2012, section 7), time step
+  ``dt = C min_i h_i / v_sig,i`` (Monaghan 1997, section 5) and
+  ``C sqrt(h_i/|a_i|)``.
+
+Boundaries via ghost particles: periodic copies or mirror images (velocity
+reversed) at reflecting walls. Neighbours from sorted positions
+(:mod:`coolkit.hydro.neighbours`), O(N log N) per step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import kernel
+from .checks import choice, in_range, positive, positive_array
+from .fluid import Fluid, apply_sources, sources_max_dt
+from .neighbours import gather_pairs, symmetric_pairs
+
+BOUNDARIES = ("periodic", "reflecting")
+_H_RTOL = 1e-6       # Newton tolerance on h
+_H_MAXITER = 30
+_SEARCH = 1.25       # neighbour-search radius in units of the kernel support of the current h
+
+
+class SPHSolver:
+    """1D SPH with adaptive smoothing lengths and switched viscosity.
+
+    Parameters
+    ----------
+    x, mass, v, u : array_like, shape (N,)
+        Positions (inside ``box``), masses, velocities and specific internal
+        energies (mass, u > 0).
+    gamma : float
+        Ratio of specific heats (> 1).
+    box : (float, float)
+        Domain.
+    boundary : {"periodic", "reflecting"}
+    eta : float
+        ``h = eta m / rho``; 1.2 gives about 5 neighbours within 2 h in 1D
+        (Price 2012, section 2.5).
+    alpha_max, alpha_min : float
+        Viscosity coefficient bounds; without the switch ``alpha = alpha_max``.
+    switch : bool
+        Use the Morris & Monaghan (1997) time-dependent alpha.
+    decay : float
+        Dimensionless decay rate ``l`` of the switch (0.1-0.2 in M&M 1997).
+    beta : float
+        Signal-speed coefficient of the viscosity.
+    conductivity : float
+        ``alpha_u`` of the artificial conductivity (0 switches it off).
+    cfl : float
+        Courant factor C.
+    sources : sequence
+        Source terms (:mod:`coolkit.hydro.fluid`).
+    scalars : dict, optional
+        Passive mass fractions carried by the particles.
+    t : float
+        Initial time.
+    """
+
+    def __init__(self, x, mass, v, u, gamma=1.4, box=(0.0, 1.0), boundary="periodic",
+                 eta=1.2, alpha_max=1.0, alpha_min=0.1, switch=True, decay=0.1, beta=3.0,
+                 conductivity=1.0, cfl=0.3, sources=(), scalars=None, t=0.0):
+        self.gamma = in_range("gamma", gamma, 1.0, np.inf, lo_open=True, hi_open=True)
+        if not box[1] > box[0]:
+            raise ValueError(f"box = {box!r} must have box[1] > box[0]")
+        self.box = (float(box[0]), float(box[1]))
+        self.boundary = choice("boundary", boundary, BOUNDARIES)
+        self.eta = positive("eta", eta)
+        self.alpha_max = in_range("alpha_max", alpha_max, 0.0, np.inf)
+        self.alpha_min = in_range("alpha_min", alpha_min, 0.0, self.alpha_max)
+        self.switch = bool(switch)
+        self.decay = positive("decay", decay)
+        self.beta = in_range("beta", beta, 0.0, np.inf)
+        self.conductivity = in_range("conductivity", conductivity, 0.0, np.inf)
+        self.cfl = in_range("cfl", cfl, 0.0, 1.0, lo_open=True)
+        x = np.asarray(x, dtype=float)
+        if np.any((x < self.box[0]) | (x > self.box[1])):
+            raise ValueError(f"x must lie inside box = {self.box!r}")
+        order = np.argsort(x, kind="stable")
+        self.x = x[order]
+        self.mass = positive_array("mass", np.broadcast_to(mass, x.shape))[order].copy()
+        self.v = np.array(np.broadcast_to(v, x.shape), dtype=float)[order]
+        self.u = positive_array("u", np.broadcast_to(u, x.shape))[order].copy()
+        self.scalars = {k: np.array(np.broadcast_to(val, x.shape), dtype=float)[order]
+                        for k, val in (scalars or {}).items()}
+        self.alpha = np.full(x.shape, self.alpha_max)
+        self.sources = list(sources)
+        self.t = float(t)
+        self.n_steps = 0
+        spacing = (self.box[1] - self.box[0]) / x.size
+        self.h = np.full(x.shape, self.eta * spacing)
+        self._forces()
+
+    # ---- ghosts and density ----------------------------------------------
+    def _ghosts(self, x, reach):
+        """Indices of source particles and positions of ghosts within ``reach``
+        of each boundary; returns ``(src, x_ghost, vsign)``."""
+        x0, x1 = self.box
+        L = x1 - x0
+        near_l = np.nonzero(x < x0 + reach)[0]
+        near_r = np.nonzero(x > x1 - reach)[0]
+        if self.boundary == "periodic":
+            xg = np.concatenate([x[near_l] + L, x[near_r] - L])
+            sign = np.ones(xg.size)
+        else:
+            xg = np.concatenate([2.0 * x0 - x[near_l], 2.0 * x1 - x[near_r]])
+            sign = -np.ones(xg.size)
+        return np.concatenate([near_l, near_r]), xg, sign
+
+    def _density(self):
+        """Solve ``rho_i(h_i) = eta m_i / h_i`` by Newton-Raphson (Price 2012, eq. 28)."""
+        n = self.x.size
+        h = self.h.copy()
+        for _ in range(_H_MAXITER):
+            h_search = _SEARCH * h
+            src, xg, _ = self._ghosts(self.x, kernel.SUPPORT * h_search.max())
+            x_ext = np.concatenate([self.x, xg])
+            radius = kernel.SUPPORT * np.concatenate([h_search, h_search[src]])
+            i, j = gather_pairs(x_ext, radius)
+            real = i < n
+            i, j = i[real], j[real]
+            r = x_ext[i] - x_ext[j]
+            m_ext = np.concatenate([self.mass, self.mass[src]])
+            for _ in range(_H_MAXITER):
+                rho = np.bincount(i, m_ext[j] * kernel.W(r, h[i]), minlength=n)
+                drho = np.bincount(i, m_ext[j] * kernel.dW_dh(r, h[i]), minlength=n)
+                g = rho - self.eta * self.mass / h
+                dg = drho + self.eta * self.mass / h**2
+                h_new = np.clip(h - g / dg, 0.5 * h, 2.0 * h)
+                change = np.abs(h_new - h) / h
+                h = h_new
+                if np.all(change < _H_RTOL) or np.any(h > h_search):
+                    break
+            if np.all(h <= h_search) and np.all(change < _H_RTOL):
+                break
+        else:
+            raise RuntimeError("smoothing-length iteration did not converge")
+        self.h = h
+        self.rho = self.eta * self.mass / h
+
+    # ---- forces -------------------------------------------------------------
+    def _forces(self):
+        """Density, accelerations, du/dt, div v and signal speeds at the current state."""
+        self._density()
+        g = self.gamma
+        n = self.x.size
+        P = (g - 1.0) * self.rho * self.u
+        c = np.sqrt(g * P / self.rho)
+        src, xg, vsign = self._ghosts(self.x, kernel.SUPPORT * self.h.max())
+        idx = np.concatenate([np.arange(n), src])
+        x_ext = np.concatenate([self.x, xg])
+        v_ext = np.concatenate([self.v, self.v[src] * vsign])
+        h_ext = self.h[idx]
+        i, j = symmetric_pairs(x_ext, kernel.SUPPORT * h_ext)
+        real = i < n
+        i, j = i[real], j[real]
+        jj = idx[j]
+        dx = x_ext[i] - x_ext[j]
+        e = np.sign(dx)
+        dWi = kernel.dW_dr(dx, self.h[i])
+        gW = 0.5 * (dWi + kernel.dW_dr(dx, self.h[jj])) * e
+        vij = self.v[i] - v_ext[j]
+        w = vij * e
+        rho_ij = 0.5 * (self.rho[i] + self.rho[jj])
+        approaching = w < 0.0
+        vsig = c[i] + c[jj] - self.beta * np.minimum(w, 0.0)
+        Pi = np.where(approaching, -0.5 * (self.alpha[i] + self.alpha[jj]) * vsig * w / (2.0 * rho_ij), 0.0)
+        Pi_i = P / self.rho**2
+        mj = self.mass[jj]
+        self.acc = -np.bincount(i, mj * (Pi_i[i] + Pi_i[jj] + Pi) * gW, minlength=n)
+        dudt = np.bincount(i, mj * (Pi_i[i] + 0.5 * Pi) * vij * gW, minlength=n)
+        if self.conductivity > 0.0:
+            vsig_u = np.sqrt(np.abs(P[i] - P[jj]) / rho_ij)
+            dudt += np.bincount(i, mj * self.conductivity * vsig_u * (self.u[i] - self.u[jj])
+                                / rho_ij * 0.5 * (dWi + kernel.dW_dr(dx, self.h[jj])), minlength=n)
+        self.dudt = dudt
+        self.div_v = -np.bincount(i, mj * vij * dWi * e, minlength=n) / self.rho
+        vsig_max = np.zeros(n)
+        np.maximum.at(vsig_max, i, vsig)
+        self._vsig = np.maximum(vsig_max, 2.0 * c)
+        self.c = c
+
+    # ---- state ----------------------------------------------------------------
+    @property
+    def p(self):
+        return (self.gamma - 1.0) * self.rho * self.u
+
+    def totals(self):
+        """Total mass, momentum and energy."""
+        m = self.mass
+        return np.array([m.sum(), np.dot(m, self.v), np.dot(m, 0.5 * self.v**2 + self.u)])
+
+    def fluid(self) -> Fluid:
+        """A :class:`~coolkit.hydro.fluid.Fluid` view (v, u, scalars shared)."""
+        return Fluid(x=self.x, mass=self.mass, rho=self.rho, v=self.v, u=self.u,
+                     gamma=self.gamma, box=self.box, periodic=self.boundary == "periodic",
+                     dx=None, scalars=self.scalars)
+
+    def max_dt(self):
+        """Courant and force time-step limits, and the sources' ``max_dt``."""
+        dt = self.cfl * np.min(self.h / self._vsig)
+        amax = np.abs(self.acc)
+        if np.any(amax > 0):
+            dt = min(dt, self.cfl * np.sqrt(np.min(self.h[amax > 0] / amax[amax > 0])))
+        if self.sources:
+            dt = min(dt, sources_max_dt(self.sources, self.fluid(), self.t))
+        return dt
+
+    # ---- time stepping --------------------------------------------------------
+    def _update_alpha(self, dt):
+        if not self.switch:
+            return
+        inv_tau = self.decay * self.c / self.h
+        S = np.maximum(-self.div_v, 0.0)
+        self.alpha = (self.alpha + dt * (inv_tau * self.alpha_min + S * self.alpha_max)) / (
+            1.0 + dt * (inv_tau + S))
+
+    def step(self, dt=None):
+        """One kick-drift-kick step (``dt`` defaults to :meth:`max_dt`); returns dt."""
+        dt = self.max_dt() if dt is None else positive("dt", dt)
+        if self.sources:
+            apply_sources(self.sources, self.fluid(), self.t, 0.5 * dt)
+        v_half = self.v + 0.5 * dt * self.acc
+        u_half = self.u + 0.5 * dt * self.dudt
+        if np.any(u_half <= 0):
+            raise FloatingPointError(f"negative internal energy at t = {self.t:g}; lower cfl")
+        self.x = self.x + dt * v_half
+        self.v = v_half + 0.5 * dt * self.acc      # predicted, for the viscosity
+        self.u = u_half + 0.5 * dt * self.dudt
+        self._wrap_state(v_half, u_half)
+        self._forces()
+        self.v = self._v_half + 0.5 * dt * self.acc
+        self.u = self._u_half + 0.5 * dt * self.dudt
+        if np.any(self.u <= 0):
+            raise FloatingPointError(f"negative internal energy at t = {self.t + dt:g}; lower cfl")
+        self._update_alpha(dt)
+        if self.sources:
+            apply_sources(self.sources, self.fluid(), self.t + 0.5 * dt, 0.5 * dt)
+        self.t += dt
+        self.n_steps += 1
+        return dt
+
+    def _wrap_state(self, v_half, u_half):
+        """Wrap/reflect positions and keep the half-step arrays in the new order."""
+        n = self.x.size
+        self._v_half, self._u_half = v_half, u_half
+        x0, x1 = self.box
+        if self.boundary == "periodic":
+            self.x = x0 + np.mod(self.x - x0, x1 - x0)
+        else:
+            flip = (self.x < x0) | (self.x > x1)
+            self.x = np.where(self.x < x0, 2 * x0 - self.x, np.where(self.x > x1, 2 * x1 - self.x, self.x))
+            for arr in (self.v, self._v_half):
+                arr[flip] *= -1.0
+        order = np.argsort(self.x, kind="stable")
+        if np.any(order != np.arange(n)):
+            for name in ("x", "mass", "v", "u", "alpha", "h", "acc", "dudt", "_v_half", "_u_half"):
+                setattr(self, name, getattr(self, name)[order])
+            for k in self.scalars:
+                self.scalars[k] = self.scalars[k][order]
+
+    def evolve(self, t_end, max_steps=10_000_000, callback=None):
+        """Advance to ``t_end`` exactly; ``callback(self)`` after every step."""
+        if t_end < self.t:
+            raise ValueError(f"t_end = {t_end!r} is before the current time {self.t!r}")
+        while self.t < t_end and self.n_steps < max_steps:
+            dt = min(self.max_dt(), t_end - self.t)
+            if (t_end - self.t - dt) < 1e-12 * max(abs(t_end), 1.0):
+                dt = t_end - self.t
+            self.step(dt)
+            if callback is not None:
+                callback(self)
+        return self

@@ -1,0 +1,154 @@
+"""Build a :class:`CoolingTable` from a :class:`Recipe`, serially or through dask.distributed.
+
+The grid is cut into chunks that depend on the recipe only (one redshift
+and a block of n_H rows, about :data:`CHUNK_CELLS` cells each). The serial
+and the distributed builds evaluate exactly the same chunks with the same
+code, so their results are bitwise identical whatever the number of
+workers or the order in which chunks complete.
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+from tqdm import tqdm
+
+from .. import __version__
+from ..cooling_function import cooling_curve
+from ..network import Network
+from .recipe import Recipe
+from .schema import GRID_COLUMNS
+from .table import CoolingTable
+
+#: Target cells per chunk: big enough that per-call Python overhead (~1e-4 s) is
+#: negligible against ~1 us/cell, small enough (~30 arrays of ~1 MB) for any worker.
+CHUNK_CELLS = 2**17
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """Grid block: redshift index ``iz`` and n_H rows ``[i0, i1)``."""
+
+    iz: int
+    i0: int
+    i1: int
+
+
+def chunks(recipe: Recipe) -> list[Chunk]:
+    """The recipe's chunks, in a fixed order."""
+    n_nH, n_z, n_T = recipe.shape
+    rows = max(1, CHUNK_CELLS // n_T)
+    return [Chunk(iz, i0, min(i0 + rows, n_nH)) for iz in range(n_z) for i0 in range(0, n_nH, rows)]
+
+
+@functools.lru_cache(maxsize=8)
+def _network(rates: str, uvb: str, X: float, case: str | None) -> Network:
+    return Network(rates, uvb, X, case)
+
+
+def evaluate_chunk(recipe: Recipe, chunk: Chunk) -> dict[str, np.ndarray]:
+    """Every table column on one chunk, arrays of shape (i1 - i0, n_T)."""
+    T = 10.0 ** recipe.log10_T
+    nH = 10.0 ** recipe.log10_nH[chunk.i0:chunk.i1]
+    z = float(recipe.z[chunk.iz])
+    if recipe.kind == "equilibrium":
+        network = _network(recipe.rates, recipe.uvb, recipe.X, recipe.case)
+        columns = cooling_curve(T[None, :], nH[:, None], z, network=network).columns()
+    else:
+        columns = _tracks()(recipe.kind, nH, T, recipe.T0, recipe.rates, recipe.uvb, z, recipe.X, recipe.case)
+    return {k: np.array(v, dtype=float) for k, v in columns.items() if k not in GRID_COLUMNS}
+
+
+def _tracks():
+    try:
+        from ..solvers.tracks import cooling_tracks
+    except ImportError as exc:
+        raise ValueError("non-equilibrium (isochoric/isobaric) tables need coolkit.solvers.tracks."
+                         f"cooling_tracks, which is not available in this installation ({exc})") from None
+    return cooling_tracks
+
+
+def build_table(recipe: Recipe, command: str = "", progress: bool = True, workers: int | None = None,
+                scheduler: str | None = None) -> CoolingTable:
+    """Evaluate the recipe on its grid.
+
+    Parameters
+    ----------
+    recipe : Recipe
+    command : str
+        The command line that asked for it (stored as provenance).
+    progress : bool
+        Show a tqdm bar on stderr; it is shown only if stderr is a terminal.
+    workers : int, optional
+        Run the chunks on a dask.distributed LocalCluster of this many
+        single-threaded worker processes.
+    scheduler : str, optional
+        Address of a running dask scheduler (e.g. ``tcp://host:8786``); exclusive with ``workers``.
+    """
+    if workers is not None and scheduler is not None:
+        raise ValueError("give either --workers or --scheduler, not both")
+    if workers is not None and (not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"--workers = {workers!r} must be an integer >= 1")
+    if recipe.kind != "equilibrium":
+        _tracks()  # fail before starting any work
+    todo = chunks(recipe)
+    bar = tqdm(total=len(todo), unit="chunk", desc="table", file=sys.stderr,
+               disable=not (progress and sys.stderr.isatty()))
+    with bar:
+        if workers is None and scheduler is None:
+            results = _run_serial(recipe, todo, bar)
+        else:
+            results = _run_dask(recipe, todo, bar, workers, scheduler)
+    data = _assemble(recipe, todo, results)
+    network = _network(recipe.rates, recipe.uvb, recipe.X, recipe.case)
+    attrs = {"kind": recipe.kind, "rates": network.rates.describe(), "uvb": network.uvb.describe(),
+             "X": recipe.X, "recipe": recipe.text, "command": command, "coolkit_version": __version__}
+    axes = {"log10_nH": recipe.log10_nH, "z": recipe.z, "log10_T": recipe.log10_T}
+    return CoolingTable(axes, data, attrs)
+
+
+def _run_serial(recipe, todo, bar):
+    results = []
+    for chunk in todo:
+        results.append(evaluate_chunk(recipe, chunk))
+        bar.update()
+    return results
+
+
+def _run_dask(recipe, todo, bar, workers, scheduler):
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise ValueError("--workers/--scheduler need dask.distributed: pip install 'coolkit[distributed]'") from None
+    if scheduler is not None:
+        client, cluster = Client(scheduler), None
+    else:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        client = Client(cluster)
+    try:
+        shared = client.scatter(recipe, broadcast=True)
+        futures = client.map(evaluate_chunk, [shared] * len(todo), todo, pure=False)
+        position = {f.key: i for i, f in enumerate(futures)}
+        results = [None] * len(todo)
+        for future, result in as_completed(futures, with_results=True):
+            results[position[future.key]] = result
+            bar.update()
+        return results
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _assemble(recipe, todo, results) -> dict[str, np.ndarray]:
+    names = sorted(results[0])
+    data = {name: np.empty(recipe.shape) for name in names}
+    for chunk, result in zip(todo, results):
+        if sorted(result) != names:
+            raise ValueError(f"chunk {chunk} returned columns {sorted(result)}, expected {names}")
+        for name in names:
+            data[name][chunk.i0:chunk.i1, chunk.iz, :] = result[name]
+    return data

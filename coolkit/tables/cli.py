@@ -1,0 +1,148 @@
+"""``coolkit table``: build, inspect, plot and export cooling tables.
+
+The lead's top-level group registers this one with ``main.add_command(table)``.
+Library ValueErrors become one-line CLI errors (exit status 1, no traceback).
+"""
+
+from __future__ import annotations
+
+import json
+import shlex
+import time
+
+import click
+
+from .builder import build_table
+from .recipe import load_recipe, presets
+from .table import CoolingTable
+
+
+class _Group(click.Group):
+    """Turns ValueError from the library into a clean CLI error."""
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except ValueError as exc:
+            raise click.ClickException(str(exc)) from None
+
+
+@click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
+def table():
+    """Cooling tables: build from a recipe or preset, inspect, plot, export.
+
+    \b
+    Typical use:
+      coolkit table build --preset kwh96-uvb -o cooling.h5 --plot cooling.png
+      coolkit table info cooling.h5
+      coolkit table export cooling.h5 --format grackle -o cooling_grackle.h5
+    """
+
+
+@table.command("build")
+@click.argument("recipe", required=False, type=click.Path(dir_okay=False))
+@click.option("--preset", help="Built-in recipe (see `coolkit table presets`).")
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="Output table (.h5).")
+@click.option("--plot", "plot_path", type=click.Path(dir_okay=False), help="Also write a PNG of the table.")
+@click.option("--workers", type=click.IntRange(min=1), help="Build on a local dask cluster of N processes.")
+@click.option("--scheduler", metavar="ADDRESS", help="Build on a running dask scheduler (tcp://host:port).")
+@click.option("--no-progress", is_flag=True, help="No progress bar (it is shown only on a terminal anyway).")
+def build(recipe, preset, output, plot_path, workers, scheduler, no_progress):
+    """Build a table from RECIPE.toml or --preset NAME and save it to -o FILE.h5.
+
+    \b
+    Examples:
+      coolkit table build --preset cie -o cie.h5
+      coolkit table build my_recipe.toml -o mine.h5 --workers 4
+    """
+    rec = load_recipe(recipe, preset)
+    command = "coolkit table build " + (f"--preset {shlex.quote(preset)}" if preset else shlex.quote(recipe))
+    command += f" -o {shlex.quote(output)}"
+    start = time.perf_counter()
+    tab = build_table(rec, command=command, progress=not no_progress, workers=workers, scheduler=scheduler)
+    tab.save(output)
+    n_nH, n_z, n_T = tab.shape
+    click.echo(f"wrote {output}: {n_nH} n_H x {n_z} z x {n_T} T = {n_nH * n_z * n_T} cells "
+               f"in {time.perf_counter() - start:.2f} s ({tab.checksum})", err=True)
+    if plot_path:
+        from .plot import plot_table
+
+        plot_table(tab, plot_path)
+        click.echo(f"wrote {plot_path}", err=True)
+
+
+@table.command("presets")
+def list_presets():
+    """List the built-in recipes."""
+    for name in presets():
+        click.echo(name)
+
+
+def _info(tab: CoolingTable, path: str) -> dict:
+    a = tab.attrs
+    if a["command"]:
+        rebuild = a["command"]
+    else:
+        rebuild = f"coolkit table info {shlex.quote(path)} --recipe > recipe.toml && " \
+                  f"coolkit table build recipe.toml -o {shlex.quote(path)}"
+    return {
+        "file": path, "kind": a["kind"], "schema": a.get("schema"), "coolkit_version": a["coolkit_version"],
+        "rates": a["rates"], "uvb": a["uvb"], "X": a["X"], "checksum": a["checksum"],
+        "shape": {"nH": tab.shape[0], "z": tab.shape[1], "T": tab.shape[2]},
+        "T_range_K": [float(tab.T[0]), float(tab.T[-1])],
+        "nH_range_cm-3": [float(tab.nH[0]), float(tab.nH[-1])],
+        "z_range": [float(tab.z[0]), float(tab.z[-1])],
+        "datasets": sorted(tab.data), "rebuild": rebuild,
+    }
+
+
+@table.command("info")
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--format", "fmt", type=click.Choice(["text", "json"]), default="text", show_default=True)
+@click.option("--recipe", "show_recipe", is_flag=True, help="Print only the stored recipe (TOML).")
+def info(file, fmt, show_recipe):
+    """Provenance, grid and datasets of a table (verifies its checksum), and how to rebuild it."""
+    tab = CoolingTable.load(file)
+    if show_recipe:
+        click.echo(tab.attrs["recipe"], nl=False)
+        return
+    data = _info(tab, file)
+    if fmt == "json":
+        click.echo(json.dumps(data, indent=2))
+        return
+    for key, value in data.items():
+        if isinstance(value, (dict, list)):
+            value = json.dumps(value)
+        click.echo(f"{key:16s} {value}")
+
+
+@table.command("plot")
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="Output PNG.")
+def plot(file, output):
+    """Cooling curves at a few densities and redshifts, and the per-process breakdown."""
+    from .plot import plot_table
+
+    plot_table(CoolingTable.load(file), output)
+    click.echo(f"wrote {output}", err=True)
+
+
+@table.command("export")
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--format", "fmt", type=click.Choice(["csv", "treecool", "grackle"]), required=True)
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False))
+def export(file, fmt, output):
+    """Export a table: csv (every column), treecool (its UV background), grackle (Grackle's HDF5).
+
+    \b
+    grackle: read by Grackle with primordial_chemistry = 0, metal_cooling = 0,
+    cmb_temperature_floor = 0 and UVbackground = 1 if the table has a UV
+    background; Compton cooling is left to Grackle (it adds its own).
+    """
+    from . import export as exporters
+
+    tab = CoolingTable.load(file)
+    {"csv": exporters.export_csv, "treecool": exporters.export_treecool,
+     "grackle": exporters.export_grackle}[fmt](tab, output)
+    click.echo(f"wrote {output}", err=True)
+

@@ -1,0 +1,281 @@
+"""The :class:`CoolingTable`: gridded heating, cooling and ionization state with provenance.
+
+A table holds, on a grid of (log10 n_H, z, log10 T), every column of a
+cooling curve (:meth:`coolkit.cooling_function.CoolingCurve.columns`):
+Lambda/n_H^2 of every process, total cooling, heating and net rate,
+n_e/n_H, mu, the ion fractions and f(T). It is saved to HDF5 (layout in
+:mod:`coolkit.tables.schema`) atomically, verified on load (schema,
+layout and checksum), and interpolated vectorized (see
+:mod:`coolkit.tables.interpolate`).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from .. import __version__, constants, species
+from ..cooling_function import GAMMA_MONATOMIC
+from . import schema
+from .atomic import atomic_path
+from .interpolate import log_or_nan, stencil
+
+#: HDF5 filter settings for the data arrays (lossless; the checksum is over the values).
+_COMPRESSION = {"compression": "gzip", "compression_opts": 6, "shuffle": True}
+#: Query coordinate names, in storage-axis order, and how each is shown in messages.
+_QUERY_AXES = (("nH", "log10_nH", lambda v: 10.0 ** v), ("z", "z", None), ("T", "log10_T", lambda v: 10.0 ** v))
+
+
+@dataclass
+class CoolingTable:
+    """A gridded cooling table.
+
+    Attributes
+    ----------
+    axes : dict
+        ``log10_nH`` [log10 cm^-3], ``z``, ``log10_T`` [log10 K]: 1-d, increasing.
+    data : dict
+        Dataset name -> float64 array of shape (n_nH, n_z, n_T). Treat as read-only:
+        interpolation caches log10 of the arrays it uses.
+    attrs : dict
+        Provenance: ``kind``, ``rates`` and ``uvb`` (dicts), ``X``, ``recipe``
+        (TOML text), ``command``, ``coolkit_version`` (and ``checksum`` once saved
+        or loaded).
+    """
+
+    axes: dict[str, np.ndarray]
+    data: dict[str, np.ndarray]
+    attrs: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self.axes = {a: np.asarray(self.axes[a], dtype=float) for a in schema.AXES}
+        self.data = {k: np.asarray(v, dtype=float) for k, v in self.data.items()}
+        _validate(self.axes, self.data, self.attrs, where="CoolingTable")
+
+    # ----------------------------------------------------------------- grid
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        """(n_nH, n_z, n_T)."""
+        return tuple(self.axes[a].size for a in schema.AXES)
+
+    @property
+    def T(self) -> np.ndarray:
+        """Temperature nodes [K]."""
+        return 10.0 ** self.axes["log10_T"]
+
+    @property
+    def nH(self) -> np.ndarray:
+        """Hydrogen density nodes [cm^-3]."""
+        return 10.0 ** self.axes["log10_nH"]
+
+    @property
+    def z(self) -> np.ndarray:
+        """Redshift nodes."""
+        return self.axes["z"]
+
+    @property
+    def kind(self) -> str:
+        return self.attrs["kind"]
+
+    @property
+    def X(self) -> float:
+        return float(self.attrs["X"])
+
+    @property
+    def has_uvb(self) -> bool:
+        """True if the table was made with a UV background."""
+        return self.attrs["uvb"].get("kind", "none") != "none"
+
+    @property
+    def checksum(self) -> str:
+        """sha256 of the arrays (see :func:`coolkit.tables.schema.checksum`)."""
+        return schema.checksum(self.axes, self.data)
+
+    def arrays(self, names=None) -> dict[str, np.ndarray]:
+        """Read-only views of the value arrays, shape (n_nH, n_z, n_T) (for exporters)."""
+        names = sorted(self.data) if names is None else list(names)
+        out = {}
+        for name in names:
+            self._check_name(name)
+            view = self.data[name].view()
+            view.flags.writeable = False
+            out[name] = view
+        return out
+
+    # -------------------------------------------------------- interpolation
+    def interpolate(self, names, T, nH, z=None, out_of_range: str = "raise"):
+        """Values at (T [K], n_H [cm^-3], z), multilinear in (log10 T, log10 n_H, z).
+
+        Positive datasets are interpolated in log10 of the value (linear in
+        cells with a zero corner), signed ones (``net_over_nH2``) linearly.
+
+        Parameters
+        ----------
+        names : str or sequence of str
+            Dataset name(s), e.g. ``"cooling_over_nH2"``.
+        T, nH, z : array_like
+            Broadcastable query points; ``z`` may be omitted for a table with
+            a single redshift.
+        out_of_range : {"raise", "clip", "clip-and-warn"}
+            Policy for points outside the table.
+
+        Returns
+        -------
+        ndarray (for a single name) or dict of ndarray
+        """
+        single = isinstance(names, str)
+        names = [names] if single else list(names)
+        for name in names:
+            self._check_name(name)
+        st = self._stencil(T, nH, z, out_of_range)
+        out = {name: st(self.data[name], None if name in schema.SIGNED else self._logs(name)) for name in names}
+        return out[names[0]] if single else out
+
+    def cooling_time(self, T, nH, z=None, gamma: float = GAMMA_MONATOMIC, out_of_range: str = "raise"):
+        """Cooling time ``n_tot k_B T / ((gamma - 1) n_H^2 (Lambda - H)/n_H^2)`` [s].
+
+        Cooling and heating are interpolated separately (in log) and then
+        subtracted, which is more accurate than interpolating the signed net
+        rate. Positive: cooling; negative: heating; inf at exact balance.
+        ``n_tot = n_H (1 + y + n_e/n_H)`` with y the He/H number ratio.
+        """
+        v = self.interpolate(["cooling_over_nH2", "heating_over_nH2", "ne_over_nH"], T, nH, z, out_of_range)
+        T, nH = np.broadcast_arrays(np.asarray(T, dtype=float), np.asarray(nH, dtype=float))
+        n_tot = nH * (1.0 + species.helium_ratio(self.X) + v["ne_over_nH"])
+        net = nH**2 * (v["cooling_over_nH2"] - v["heating_over_nH2"])
+        with np.errstate(divide="ignore"):
+            return n_tot * constants.k_B * T / ((gamma - 1.0) * net)
+
+    def _logs(self, name):
+        """Cached log10 of a positive dataset (NaN where zero)."""
+        cache = self.__dict__.setdefault("_log_cache", {})
+        if name not in cache:
+            cache[name] = log_or_nan(self.data[name])
+        return cache[name]
+
+    def _stencil(self, T, nH, z, out_of_range):
+        if z is None:
+            if self.z.size != 1:
+                raise ValueError(f"z is required: the table has {self.z.size} redshifts "
+                                 f"in [{self.z[0]:g}, {self.z[-1]:g}]")
+            z = self.z[0]
+        T, nH = _positive("T", T), _positive("nH", nH)
+        query = {"nH": np.log10(nH), "z": np.asarray(z, dtype=float), "T": np.log10(T)}
+        return stencil([(q, self.axes[a]) for q, a, _ in _QUERY_AXES], [query[q] for q, _, _ in _QUERY_AXES],
+                       out_of_range, [s for _, _, s in _QUERY_AXES])
+
+    def _check_name(self, name):
+        if name not in self.data:
+            raise ValueError(f"no dataset {name!r} in the table; available: {', '.join(sorted(self.data))}")
+
+    # ------------------------------------------------------------------ I/O
+    def save(self, path) -> Path:
+        """Write to HDF5 atomically (temporary file in the same directory, fsync, rename)."""
+        path = Path(path)
+        with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
+            _write(f, self)
+        return path
+
+    @classmethod
+    def load(cls, path) -> "CoolingTable":
+        """Read and verify a table (schema, layout, checksum).
+
+        Raises
+        ------
+        ValueError
+            Not an HDF5 file, truncated, wrong layout or schema, or a checksum
+            mismatch; the message names the file and what failed.
+        """
+        path = Path(path)
+        if not path.is_file():
+            raise ValueError(f"{path}: no such file")
+        try:
+            with h5py.File(path, "r") as f:
+                axes, data, attrs = _read(f, path)
+        except (OSError, KeyError, TypeError, json.JSONDecodeError, UnicodeDecodeError) as exc:
+            raise ValueError(f"{path}: not a readable coolkit cooling table ({type(exc).__name__}: {exc})") from None
+        _validate(axes, data, attrs, where=str(path))
+        expected, found = attrs["checksum"], schema.checksum(axes, data)
+        if expected != found:
+            raise ValueError(f"{path}: checksum mismatch (file says {expected}, data give {found}): "
+                             "the file is corrupt or was modified")
+        return cls(axes, data, attrs)
+
+
+# ---------------------------------------------------------------------- helpers
+def _positive(name, value) -> np.ndarray:
+    a = np.asarray(value, dtype=float)
+    bad = ~(np.isfinite(a) & (a > 0))
+    if bad.any():
+        i = int(np.flatnonzero(bad.ravel())[0])
+        raise ValueError(f"{name}[{i}] = {float(a.ravel()[i])!r} is invalid: must be finite and > 0")
+    return a
+
+
+def _write(f: h5py.File, table: CoolingTable) -> None:
+    a = table.attrs
+    f.attrs["schema"] = schema.SCHEMA_VERSION
+    f.attrs["kind"] = a["kind"]
+    f.attrs["coolkit_version"] = a.get("coolkit_version", __version__)
+    f.attrs["rates"] = json.dumps(a["rates"], sort_keys=True)
+    f.attrs["uvb"] = json.dumps(a["uvb"], sort_keys=True)
+    f.attrs["X"] = float(a["X"])
+    f.attrs["recipe"] = a["recipe"]
+    f.attrs["command"] = a["command"]
+    f.attrs["checksum"] = table.checksum
+    f.attrs["axis_order"] = ",".join(schema.AXES)
+    for name in schema.AXES:
+        ds = f.create_dataset(f"axes/{name}", data=table.axes[name])
+        ds.attrs["units"] = schema.AXIS_UNITS[name]
+    for name in sorted(table.data):
+        ds = f.create_dataset(f"data/{name}", data=table.data[name], **_COMPRESSION)
+        ds.attrs["units"] = schema.units_of(name)
+        ds.attrs["description"] = schema.describe_dataset(name)
+
+
+def _read(f: h5py.File, path: Path):
+    missing = [k for k in schema.REQUIRED_ATTRS if k not in f.attrs]
+    if missing:
+        raise ValueError(f"{path}: not a coolkit cooling table (missing attribute(s) {', '.join(missing)})")
+    if f.attrs["schema"] != schema.SCHEMA_VERSION:
+        raise ValueError(f"{path}: schema {f.attrs['schema']!r} is not the supported {schema.SCHEMA_VERSION!r}")
+    for group in ("axes", "data"):
+        if not isinstance(f.get(group), h5py.Group):
+            raise ValueError(f"{path}: wrong layout, no group /{group}")
+    axes = {}
+    for name in schema.AXES:
+        if not isinstance(f["axes"].get(name), h5py.Dataset):
+            raise ValueError(f"{path}: wrong layout, no axis /axes/{name}")
+        axes[name] = f["axes"][name][()]
+    data = {name: ds[()] for name, ds in f["data"].items() if isinstance(ds, h5py.Dataset)}
+    attrs = {k: f.attrs[k] for k in schema.REQUIRED_ATTRS}
+    attrs["rates"], attrs["uvb"] = json.loads(attrs["rates"]), json.loads(attrs["uvb"])
+    attrs["X"] = float(attrs["X"])
+    return axes, data, attrs
+
+
+def _validate(axes, data, attrs, where: str) -> None:
+    """Layout checks shared by construction and loading (ValueError naming ``where``)."""
+    for name in schema.AXES:
+        a = np.asarray(axes[name])
+        if a.ndim != 1 or a.size < 1 or not np.all(np.isfinite(a)) or np.any(np.diff(a) <= 0):
+            raise ValueError(f"{where}: axis {name} must be 1-d, finite and strictly increasing")
+    shape = tuple(np.asarray(axes[a]).size for a in schema.AXES)
+    missing = [n for n in schema.REQUIRED_DATA if n not in data]
+    if missing:
+        raise ValueError(f"{where}: wrong layout, missing dataset(s) {', '.join(missing)}")
+    for name, values in data.items():
+        schema.units_of(name)  # unknown names raise
+        if values.shape != shape:
+            raise ValueError(f"{where}: dataset {name} has shape {values.shape}, expected {shape} "
+                             f"(n_nH, n_z, n_T)")
+        if not np.all(np.isfinite(values)):
+            raise ValueError(f"{where}: dataset {name} has non-finite values")
+        if name not in schema.SIGNED and np.any(values < 0):
+            raise ValueError(f"{where}: dataset {name} has negative values")
+    if attrs.get("kind") not in schema.KINDS:
+        raise ValueError(f"{where}: kind {attrs.get('kind')!r} is not one of {schema.KINDS}")

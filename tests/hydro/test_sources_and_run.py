@@ -1,0 +1,57 @@
+"""Cooling coupling through the duck-typed interface, and the validation runner."""
+
+import json
+
+import numpy as np
+import pytest
+
+from coolkit.constants import k_B, m_H
+from coolkit.hydro.analytic_cooling import PowerLawCooling
+from coolkit.hydro.cooling_source import CoolingSource
+from coolkit.hydro.grid import GridSolver
+from coolkit.hydro.sph import SPHSolver
+
+
+@pytest.mark.parametrize("solver", ["grid", "sph"])
+def test_operator_split_cooling_exact_for_dt_much_larger_than_tcool(solver):
+    cool = PowerLawCooling(Lambda0=1e-22, beta=0.5, T_ref=1e6)
+    rho = 1e-24
+    u0 = k_B * 1e6 / ((cool.gamma - 1) * cool.mu * m_H)
+    tc = cool.cooling_time(np.array([rho]), np.array([u0]))[0]
+    src = CoolingSource(cool)
+    n = 8
+    if solver == "grid":
+        sim = GridSolver(0, 1e20, np.full(n, rho), 0.0, np.full(n, (cool.gamma - 1) * rho * u0),
+                         gamma=cool.gamma, boundary="periodic", sources=[src])
+    else:
+        sim = SPHSolver((np.arange(n) + 0.5) / n * 1e20, rho * 1e20 / n, 0.0, u0,
+                        gamma=cool.gamma, box=(0, 1e20), boundary="periodic", sources=[src])
+    # SPH's summed density differs from rho by the lattice error (~0.2%): use each
+    # solver's own density in the exact solution u = u0 (1 - t/(2 t_c))^2 (beta = 1/2)
+    tc_own = cool.cooling_time(np.asarray(sim.rho), np.full(n, u0))
+    sim.step(0.5 * tc)   # one step of half a cooling time, split into two exact halves
+    assert np.allclose(sim.u, u0 * (1 - 0.25 * tc / tc_own) ** 2, rtol=1e-10)
+
+
+def test_cooling_source_rejects_non_cooling_object():
+    with pytest.raises(TypeError, match="solve"):
+        CoolingSource(object())
+
+
+def test_run_writes_outputs(validation, tmp_path):
+    res = validation.run(["sod"], solver="grid", N=50, out=tmp_path)
+    assert res["sod_grid"]["status"] == "ok"
+    data = json.loads((tmp_path / "sod_grid.json").read_text())
+    assert data["metrics"]["L1"]["50"]["global"] < 1e-2
+    header = (tmp_path / "sod_grid.csv").read_text().splitlines()[0]
+    assert header == "x,rho,v,p,u"
+    assert (tmp_path / "sod_grid.png").stat().st_size > 0
+    assert "sod_grid" in (tmp_path / "report.md").read_text()
+    with pytest.raises(ValueError, match="problem"):
+        validation.run(["nope"], out=tmp_path)
+
+
+def test_cooling_problems_use_coolkit_cooling(validation, tmp_path):
+    res = validation.run(["cooling_box"], solver="grid", N=8, out=tmp_path)
+    assert res["cooling_box_grid"]["status"] == "ok"
+    assert res["cooling_box_grid"]["metrics"]["max_rel_error"] < 1e-2

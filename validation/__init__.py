@@ -1,0 +1,41 @@
+"""coolkit validation problems (installed as ``coolkit.validation``).
+
+Entry point for the ``coolkit validate`` command::
+
+    run(problems=("all",), solver="both", N=None, out="validation-report") -> dict
+
+* ``problems``: iterable of names from :data:`PROBLEMS`, or containing
+  ``"all"`` (or empty) for every problem;
+* ``solver``: ``"grid"``, ``"sph"`` or ``"both"``;
+* ``N``: resolution override (cells, or SPH particles per unit length /
+  per box; ``None`` uses each problem's default set, e.g. Sod at
+  100, 200, 400, 800);
+* ``out``: output directory (created).
+
+For each problem and solver it writes ``out/<problem>_<solver>.json``
+(metrics, parameters, coolkit version), ``out/<problem>_<solver>.csv``
+(final profile columns ``x,rho,v,p,u`` and ``T`` for cooling runs),
+``out/<problem>_<solver>.png`` (comparison with the reference) and finally
+``out/report.md`` with every metric and plot. Problems that need
+``coolkit.Cooling`` are recorded as skipped when it is unavailable. The
+return value maps ``"<problem>_<solver>"`` to its record.
+"""
+
+from types import SimpleNamespace
+
+from . import cooling_box, pancake, sedov, sod
+from .runner import run
+
+#: Problem name -> object exposing ``simulate(solver, N) -> dict``.
+PROBLEM_MODULES = {
+    "sod": sod,
+    "sedov": sedov,
+    "cooling_box": cooling_box,
+    "pancake": pancake,
+    "pancake_cooling": SimpleNamespace(simulate=pancake.simulate_cooling),
+}
+
+#: Problem names accepted by :func:`run`, in report order.
+PROBLEMS = tuple(PROBLEM_MODULES)
+
+__all__ = ["run", "PROBLEMS"]

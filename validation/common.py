@@ -1,0 +1,73 @@
+"""Shared set-up and measurement helpers for the validation problems."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from coolkit.hydro.grid import GridSolver
+from coolkit.hydro.sph import SPHSolver
+
+SOLVERS = ("grid", "sph")
+
+
+class ProblemUnavailable(RuntimeError):
+    """Raised when a problem cannot run here (e.g. ``coolkit.Cooling`` missing)."""
+
+
+def require_cooling():
+    """Return ``coolkit.Cooling`` or raise :class:`ProblemUnavailable`."""
+    try:
+        from coolkit import Cooling
+    except ImportError as exc:
+        raise ProblemUnavailable(f"coolkit.Cooling is not available ({exc})") from exc
+    return Cooling
+
+
+def piecewise_sph(x0, x1, x_d, left, right, n_per_length, gamma, **kw):
+    """SPH particles for a two-state tube on ``[x0, x1]`` split at ``x_d``.
+
+    The left state has ``n_per_length`` particles per unit length; the right
+    state the same particle mass (to within the rounding of its count), so
+    the spacing ratio equals the density ratio. Reflecting walls.
+    """
+    (rl, vl, pl), (rr, vr, pr) = left, right
+    n_l = max(int(round(n_per_length * (x_d - x0))), 2)
+    n_r = max(int(round(n_per_length * (x1 - x_d) * rr / rl)), 2)
+    xl = x0 + (np.arange(n_l) + 0.5) * (x_d - x0) / n_l
+    xr = x_d + (np.arange(n_r) + 0.5) * (x1 - x_d) / n_r
+    x = np.concatenate([xl, xr])
+    m = np.concatenate([np.full(n_l, rl * (x_d - x0) / n_l), np.full(n_r, rr * (x1 - x_d) / n_r)])
+    v = np.where(x < x_d, vl, vr)
+    u = np.where(x < x_d, pl / ((gamma - 1) * rl), pr / ((gamma - 1) * rr))
+    return SPHSolver(x, m, v, u, gamma=gamma, box=(x0, x1), boundary="reflecting", **kw)
+
+
+def piecewise_grid(x0, x1, x_d, left, right, N, gamma, **kw):
+    """Grid with ``N`` cells and the two states on either side of ``x_d``."""
+    xc = x0 + (np.arange(N) + 0.5) * (x1 - x0) / N
+    L = xc < x_d
+    rho = np.where(L, left[0], right[0])
+    v = np.where(L, left[1], right[1])
+    p = np.where(L, left[2], right[2])
+    return GridSolver(x0, x1, rho, v, p, gamma=gamma, **kw)
+
+
+def profile(sim):
+    """Final profile ``{x, rho, v, p, u}`` of either solver, sorted in x."""
+    return {"x": np.asarray(sim.x), "rho": np.asarray(sim.rho), "v": np.asarray(sim.v),
+            "p": np.asarray(sim.p), "u": np.asarray(sim.u)}
+
+
+def on_cells(sim, centres):
+    """Density of a solver at cell centres (linear interpolation for SPH)."""
+    if isinstance(sim, GridSolver):
+        return sim.rho
+    return np.interp(centres, sim.x, sim.rho)
+
+
+def convergence_order(N, err):
+    """Least-squares slope ``-d ln err / d ln N`` (NaN with fewer than 2 points)."""
+    N, err = np.asarray(N, float), np.asarray(err, float)
+    if N.size < 2:
+        return float("nan")
+    return float(-np.polyfit(np.log(N), np.log(err), 1)[0])

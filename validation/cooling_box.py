@@ -1,0 +1,81 @@
+"""Isochoric cooling box: T(t) of a uniform periodic box with coolkit cooling.
+
+A uniform box at rest (no hydrodynamic evolution) cools at fixed density;
+the hydro solver's operator-split ``CoolingSource`` must reproduce the
+reference integration of ``du/dt = -u / t_cool(rho, u)`` (scipy Radau,
+rtol 1e-8, with the species from ``coolkit.Cooling.equilibrium_species`` at
+each evaluation, i.e. equilibrium chemistry), for hydro steps
+``dt = 0.1, 1, 10, 100 t_cool``. Needs ``coolkit.Cooling``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from coolkit.constants import k_B, m_H
+from coolkit.hydro.cooling_source import CoolingSource
+from coolkit.hydro.grid import GridSolver
+from coolkit.hydro.sph import SPHSolver
+
+from .common import require_cooling
+
+GAMMA = 5.0 / 3.0
+N_H = 1.0                  # cm^-3
+X_H = 0.76
+T0 = 1e6                   # K
+MU_IONIZED = 4.0 / (3.0 + 5.0 * X_H)   # fully ionised H + He, in m_H
+DT_FACTORS = (0.1, 1.0, 10.0, 100.0)
+N_T_COOL = 3.0             # run for this many initial cooling times
+
+
+def simulate(solver, N=None):
+    Cooling = require_cooling()
+    from coolkit.tables import default_table_path
+
+    # equilibrium cooling from the default CIE table (KWH96 rates, X = 0.76), exact integration
+    cooling = Cooling(mode="table", table=default_table_path("cie"))
+    rho = N_H * m_H / X_H
+    u0 = k_B * T0 / ((GAMMA - 1.0) * MU_IONIZED * m_H)
+    n = 16 if N is None else int(N)
+    tc = float(np.ravel(cooling.cooling_time(np.array([rho]), np.array([u0])))[0])
+    t_end = N_T_COOL * tc
+
+    def rhs(t, u):
+        return -u / np.ravel(cooling.cooling_time(np.array([rho]), np.asarray(u)))
+
+    ref = solve_ivp(rhs, (0.0, t_end), [u0], method="Radau", rtol=1e-8, atol=1e-6 * u0,
+                    dense_output=True)
+    rows = []
+    for f in DT_FACTORS:
+        src = CoolingSource(cooling)
+        if solver == "grid":
+            sim = GridSolver(0.0, 1.0, np.full(n, rho), 0.0, np.full(n, (GAMMA - 1) * rho * u0),
+                             gamma=GAMMA, boundary="periodic", sources=[src])
+        else:
+            sim = SPHSolver((np.arange(n) + 0.5) / n, rho / n, 0.0, u0, gamma=GAMMA,
+                            box=(0.0, 1.0), boundary="periodic", sources=[src])
+        dt = f * tc
+        while sim.t < t_end * (1 - 1e-12):
+            sim.step(min(dt, t_end - sim.t))
+        u_ref = float(ref.sol(t_end)[0])
+        rows.append({"dt_over_tcool": f, "u_final_rel_error": float(np.max(np.abs(sim.u / u_ref - 1.0))),
+                     "T_final": float(np.mean(src.temperature(sim.fluid(), sim.t)))})
+    metrics = {"t_cool_initial_s": tc, "runs": rows,
+               "max_rel_error": max(r["u_final_rel_error"] for r in rows)}
+    params = {"n_H": N_H, "T0": T0, "X": X_H, "mode": "table (default cie table)", "t_end_over_tcool": N_T_COOL,
+              "reference": "scipy Radau rtol 1e-8"}
+    prof = {"x": np.asarray(sim.x), "rho": np.asarray(sim.rho), "v": np.asarray(sim.v),
+            "p": np.asarray(sim.p), "u": np.asarray(sim.u),
+            "T": np.asarray(src.temperature(sim.fluid(), sim.t))}
+
+    def plot(fig):
+        ax = fig.subplots(1, 1)
+        t = np.linspace(0, t_end, 400)
+        ax.plot(t / tc, ref.sol(t)[0] / u0, "k-", label="reference (Radau)")
+        ax.plot([N_T_COOL] * len(rows), [u_ref * (1 + r["u_final_rel_error"]) / u0 for r in rows],
+                "o", label="hydro + CoolingSource, dt/t_cool = " + ", ".join(str(f) for f in DT_FACTORS))
+        ax.set_xlabel("t / t_cool(0)")
+        ax.set_ylabel("u / u0")
+        ax.legend()
+    return {"metrics": metrics, "parameters": params, "profile": prof, "plot": plot}

@@ -1,0 +1,183 @@
+"""Zel'dovich pancake in supercomoving variables (EdS, Omega_b = 1).
+
+Set-up of Bryan et al. (1995, Comput. Phys. Commun. 89, 149, section 4.2):
+comoving wavelength 64 h^-1 Mpc, h = 0.5, initial redshift 100, caustic at
+z = 1, initial temperature 100 K at mean density with uniform entropy,
+gamma = 5/3, all matter is gas (self-gravity of the gas only). Code units:
+time 1/H0 (so H0 = 1), comoving density rho_crit (so rho_bar = 1 and
+4 pi G = 3/2), length h^-1 Mpc (or h^-1 kpc for the unit check).
+
+Metrics: before the caustic (z = 3) density and velocity against the
+Lagrangian solution (:class:`coolkit.hydro.zeldovich.ZeldovichPancake`) and
+the entropy ``p/rho^gamma`` against its initial value; the same grid run in
+two length units; after the caustic (z = 0) the accretion-shock positions
+of SPH and grid. The "cooling" variant adds ``coolkit.Cooling`` with a UV
+background and reports the central temperature.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from coolkit.constants import G, Mpc, k_B, kpc, m_H
+from coolkit.hydro.cooling_source import CoolingSource
+from coolkit.hydro.frames import ExpansionSource, SupercomovingEdS, Units
+from coolkit.hydro.gravity import PlanarGravity
+from coolkit.hydro.grid import GridSolver
+from coolkit.hydro.sph import SPHSolver
+from coolkit.hydro.zeldovich import ZeldovichPancake
+
+from .common import profile, require_cooling
+
+GAMMA = 5.0 / 3.0
+HUBBLE_h = 0.5                       # Bryan et al. 1995
+BOX_MPC_H = 64.0                     # h^-1 Mpc
+Z_INIT, Z_CAUSTIC, T_INIT = 100.0, 1.0, 100.0
+Z_PRE, Z_FINAL = 3.0, 0.0
+X_H = 0.76
+MU_NEUTRAL = 1.0 / (X_H + (1.0 - X_H) / 4.0)   # neutral H + He, in m_H
+H0_CGS = 100.0e5 * HUBBLE_h / Mpc              # s^-1
+DEFAULT_N = 256
+#: Dual-energy threshold of the grid (Bryan et al. 1995, section 3.3).
+DUAL_ENERGY = 1e-3
+#: UV background passed to coolkit.Cooling for the cooling variant.
+UVB = "kwh96"
+
+
+def units(length="Mpc"):
+    """Code units: h^-1 Mpc or h^-1 kpc, 1/H0, rho_crit = 3 H0^2/(8 pi G)."""
+    L = {"Mpc": Mpc, "kpc": kpc}[length] / HUBBLE_h
+    return Units(length=L, time=1.0 / H0_CGS, density=3.0 * H0_CGS**2 / (8.0 * np.pi * G))
+
+
+def _u_code(T, U, a):
+    """Supercomoving ``u~ = a^2 u`` for temperature T at fixed neutral mu."""
+    return a**2 * k_B * T / ((GAMMA - 1.0) * MU_NEUTRAL * m_H) / U.specific_energy
+
+
+def make(solver, N, length="Mpc", cooling=None):
+    """Initial pancake at z = 100 for ``solver``, ``N`` cells / particles."""
+    U = units(length)
+    frame = SupercomovingEdS(H0=1.0, units=U)
+    box = BOX_MPC_H * (units("Mpc").length / U.length)
+    zel = ZeldovichPancake(box, Z_CAUSTIC, H0=1.0)
+    a_i = 1.0 / (1.0 + Z_INIT)
+    tau_i = frame.tau(a_i)
+    sources = [PlanarGravity(U.G(G), scale_factor=frame.scale_factor), ExpansionSource(frame)]
+    if cooling is not None:
+        sources.append(CoolingSource(cooling, frame=frame, track_species=True))
+    if solver == "grid":
+        x = -0.5 * box + (np.arange(N) + 0.5) * box / N
+        rho, v = zel.eulerian(x, a_i)
+        u = _u_code(T_INIT * rho ** (GAMMA - 1.0), U, a_i)
+        sim = GridSolver(-0.5 * box, 0.5 * box, rho, a_i * v, (GAMMA - 1.0) * rho * u,
+                         gamma=GAMMA, boundary="periodic", cfl=0.5, sources=sources,
+                         dual_energy=DUAL_ENERGY, t=tau_i)
+    else:
+        q = -0.5 * box + (np.arange(N) + 0.5) * box / N
+        x, rho, v = zel.lagrangian(q, a_i)
+        u = _u_code(T_INIT * rho ** (GAMMA - 1.0), U, a_i)
+        sim = SPHSolver(x, box / N, a_i * v, u, gamma=GAMMA, box=(-0.5 * box, 0.5 * box),
+                        boundary="periodic", sources=sources, t=tau_i)
+    return sim, frame, zel
+
+
+def entropy(sim):
+    """Supercomoving entropy ``p~ / rho~^gamma``."""
+    return np.asarray(sim.p) / np.asarray(sim.rho) ** GAMMA
+
+
+def precaustic_errors(sim, frame, zel, K0):
+    """Density, velocity and entropy errors against the Lagrangian solution."""
+    a = frame.scale_factor(sim.t)
+    rho_ex, v_ex = zel.eulerian(np.asarray(sim.x), a)
+    v_ex = a * v_ex
+    return {"z": 1.0 / a - 1.0,
+            "rho_L1_rel": float(np.mean(np.abs(sim.rho / rho_ex - 1.0))),
+            "rho_max_rel": float(np.max(np.abs(sim.rho / rho_ex - 1.0))),
+            "v_max_rel": float(np.max(np.abs(sim.v - v_ex)) / np.max(np.abs(v_ex))),
+            "entropy_max_rel": float(np.max(np.abs(entropy(sim) / K0 - 1.0)))}
+
+
+def shock_position(sim, K0):
+    """Half the distance between the outermost elements whose entropy exceeds
+    ``sqrt(K0 K_max)`` (the accretion shocks raise K by many decades, far more
+    than any spurious pre-shock heating)."""
+    x = np.asarray(sim.x)
+    K = entropy(sim)
+    hot = K > np.sqrt(K0 * K.max())
+    if not hot.any():
+        return float("nan")
+    return float(0.5 * (x[hot].max() - x[hot].min()))
+
+
+def temperature(sim, frame):
+    """Proper temperature [K] at fixed neutral mu (adiabatic runs)."""
+    a = frame.scale_factor(sim.t)
+    u = np.asarray(sim.u) * frame.units.specific_energy / a**2
+    return (GAMMA - 1.0) * MU_NEUTRAL * m_H * u / k_B
+
+
+def simulate(solver, N=None, with_cooling=False):
+    """Adiabatic (default) or cooling pancake; returns the result dict."""
+    N = DEFAULT_N if N is None else int(N)
+    cooling = None
+    if with_cooling:
+        Cooling = require_cooling()
+        cooling = Cooling(rates="kwh96", uvb=UVB, redshift=Z_INIT, X=X_H, mode="network")
+    sim, frame, zel = make(solver, N, cooling=cooling)
+    K0 = float(np.median(entropy(sim)))
+    sim.evolve(frame.tau(1.0 / (1.0 + Z_PRE)))
+    metrics = {"precaustic": precaustic_errors(sim, frame, zel, K0)}
+    pre = profile(sim)
+    if solver == "grid" and not with_cooling:
+        alt, alt_frame, _ = make(solver, N, length="kpc")
+        alt.evolve(alt_frame.tau(1.0 / (1.0 + Z_PRE)))
+        scale = units("Mpc").length / units("kpc").length
+        metrics["units_check"] = {
+            "rho_max_rel_diff": float(np.max(np.abs(alt.rho / sim.rho - 1.0))),
+            "v_max_rel_diff": float(np.max(np.abs(alt.v / scale - sim.v)) / np.max(np.abs(sim.v))),
+            "T_max_rel_diff": float(np.max(np.abs(temperature(alt, alt_frame) / temperature(sim, frame) - 1.0)))}
+    sim.evolve(frame.tau(1.0 / (1.0 + Z_FINAL)))
+    metrics["postcaustic"] = {"z": Z_FINAL, "shock_position_Mpc_h": shock_position(sim, K0),
+                              "rho_max": float(np.max(sim.rho))}
+    prof = profile(sim)
+    if with_cooling:
+        T = sim.sources[-1].temperature(sim.fluid(), sim.t)
+        metrics["postcaustic"]["T_centre_K"] = float(T[np.argmin(np.abs(np.asarray(sim.x)))])
+    else:
+        T = temperature(sim, frame)
+    prof["T"] = T
+    params = {"gamma": GAMMA, "h": HUBBLE_h, "box_Mpc_h": BOX_MPC_H, "z_init": Z_INIT,
+              "z_caustic": Z_CAUSTIC, "T_init_K": T_INIT, "N": N, "cooling": with_cooling,
+              "variables": "supercomoving (Martel & Shapiro 1998)",
+              "units": "length h^-1 Mpc, time 1/H0, density rho_crit (comoving)"}
+    if with_cooling:
+        params["uvb"] = UVB
+    return {"metrics": metrics, "parameters": params, "profile": prof,
+            "plot": lambda fig: _plot(fig, pre, prof, zel, frame)}
+
+
+def _plot(fig, pre, post, zel, frame):
+    ax1, ax2, ax3 = fig.subplots(1, 3)
+    a = 1.0 / (1.0 + Z_PRE)
+    xx = np.linspace(pre["x"].min(), pre["x"].max(), 2000)
+    rho_ex, v_ex = zel.eulerian(xx, a)
+    ax1.semilogy(xx, rho_ex, "k-", lw=1, label="Zel'dovich z=3")
+    ax1.semilogy(pre["x"], pre["rho"], ".", ms=2, label="numerical")
+    ax1.set_xlabel("x [h^-1 Mpc]")
+    ax1.set_ylabel("comoving rho / rho_bar")
+    ax1.legend()
+    ax2.plot(xx, a * v_ex, "k-", lw=1)
+    ax2.plot(pre["x"], pre["v"], ".", ms=2)
+    ax2.set_xlabel("x [h^-1 Mpc]")
+    ax2.set_ylabel("a v_pec [code]")
+    ax3.semilogy(post["x"], post["rho"], ".", ms=2, label="rho z=0")
+    ax3.semilogy(post["x"], post["T"], ".", ms=2, label="T [K] z=0")
+    ax3.set_xlabel("x [h^-1 Mpc]")
+    ax3.legend()
+
+
+def simulate_cooling(solver, N=None):
+    """The pancake with coolkit cooling and a UV background."""
+    return simulate(solver, N, with_cooling=True)

@@ -1,0 +1,143 @@
+"""Run validation problems and write their JSON, CSV, PNG files and report.md."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .common import SOLVERS, ProblemUnavailable
+
+
+def _atomic_write(path: Path, write):
+    """Write via ``write(tmp_path)`` to a temporary name, then rename."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, (np.floating, np.integer)):
+        return obj.item()
+    return obj
+
+
+def _write_json(path, data):
+    def w(tmp):
+        with open(tmp, "w") as f:
+            json.dump(_jsonable(data), f, indent=2, allow_nan=True)
+    _atomic_write(path, w)
+
+
+def _write_csv(path, prof):
+    cols = [c for c in ("x", "rho", "v", "p", "u", "T") if c in prof]
+
+    def w(tmp):
+        with open(tmp, "w", newline="") as f:
+            wr = csv.writer(f)
+            wr.writerow(cols)
+            wr.writerows(zip(*(np.asarray(prof[c]).tolist() for c in cols)))
+    _atomic_write(path, w)
+
+
+def _write_png(path, plot):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(12, 4), layout="constrained")
+    plot(fig)
+
+    def w(tmp):
+        fig.savefig(tmp, format="png", dpi=100)
+    _atomic_write(path, w)
+    plt.close(fig)
+
+
+def _flatten(d, prefix=""):
+    out = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(_flatten(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
+def _report(out: Path, results: dict, version: str):
+    lines = ["# coolkit validation report", "", f"coolkit version: `{version}`", ""]
+    for name, rec in results.items():
+        lines += [f"## {name}", ""]
+        if rec.get("status") != "ok":
+            lines += [f"status: **{rec.get('status')}**", ""]
+            continue
+        lines += [f"runtime: {rec['runtime_s']:.1f} s", "", "| metric | value |", "| --- | --- |"]
+        for k, v in _flatten(rec["metrics"]).items():
+            val = f"{v:.4g}" if isinstance(v, float) else str(v)
+            lines.append(f"| {k} | {val} |")
+        lines += ["", f"![{name}]({name}.png)", ""]
+    text = "\n".join(lines) + "\n"
+
+    def w(tmp):
+        with open(tmp, "w") as f:
+            f.write(text)
+    _atomic_write(out / "report.md", w)
+
+
+def run(problems=("all",), solver="both", N=None, out="validation-report") -> dict:
+    """Run validation problems; see :mod:`coolkit.validation` for the contract."""
+    from . import PROBLEMS, PROBLEM_MODULES
+    from coolkit import __version__
+
+    names = list(PROBLEMS) if (not problems or "all" in problems) else list(problems)
+    for n in names:
+        if n not in PROBLEMS:
+            raise ValueError(f"problem = {n!r} is not one of {list(PROBLEMS)} or 'all'")
+    if solver not in SOLVERS + ("both",):
+        raise ValueError(f"solver = {solver!r} is not one of ['grid', 'sph', 'both']")
+    if N is not None and int(N) < 8:
+        raise ValueError(f"N = {N!r} is outside the accepted range [8, inf)")
+    solvers = SOLVERS if solver == "both" else (solver,)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    results = {}
+    for name in names:
+        mod = PROBLEM_MODULES[name]
+        for s in solvers:
+            key = f"{name}_{s}"
+            t0 = time.perf_counter()
+            try:
+                res = mod.simulate(s, N)
+            except ProblemUnavailable as exc:
+                results[key] = {"status": f"skipped: {exc}"}
+                _write_json(out / f"{key}.json", {"problem": name, "solver": s,
+                                                   "status": results[key]["status"],
+                                                   "coolkit_version": __version__})
+                continue
+            rec = {"status": "ok", "problem": name, "solver": s, "coolkit_version": __version__,
+                   "runtime_s": time.perf_counter() - t0, "metrics": res["metrics"],
+                   "parameters": res["parameters"]}
+            _write_json(out / f"{key}.json", rec)
+            _write_csv(out / f"{key}.csv", res["profile"])
+            _write_png(out / f"{key}.png", res["plot"])
+            results[key] = rec
+    _report(out, results, __version__)
+    return results
