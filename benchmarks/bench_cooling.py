@@ -1,0 +1,136 @@
+"""coolkit.Cooling per-cell cost, side by side with Grackle in the same run.
+
+Cells: 1e5 random states, log T in [4, 8], n_H in [1e-4, 1e2] cm^-3, in
+collisional ionization equilibrium, X = 0.76, z = 0, no UV background.
+Measured (best of 3, ns per cell per call):
+
+* ``cooling_time`` and ``solve`` (dt = 0.1 t_cool) in network mode (abel97,
+  the Grackle primordial_chemistry = 1 network) and table mode (default
+  ``cie`` table, exact integration);
+* Grackle 3.4 (gracklepy) ``calculate_cooling_time`` and ``solve_chemistry``
+  on the same cells, primordial_chemistry = 1, metal_cooling = 0;
+* exact integration vs explicit sub-cycling of the same tabulated rate at
+  equal accuracy (1e-4 relative in u): time per cell and rate evaluations.
+
+Run: ``python benchmarks/bench_cooling.py [N]``
+"""
+
+import sys
+import time
+
+import numpy as np
+
+from coolkit import Cooling, constants
+from coolkit.tables import default_table_path
+
+X = 0.76
+
+
+def best(fn, repeat=3):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def cells(n, seed=0):
+    rng = np.random.default_rng(seed)
+    T = 10 ** rng.uniform(4, 8, n)
+    nH = 10 ** rng.uniform(-4, 2, n)
+    return T, nH * constants.m_H / X
+
+
+def grackle_setup(rho, u, sp):
+    from gracklepy import FluidContainer, chemistry_data
+
+    c = chemistry_data()
+    c.use_grackle, c.with_radiative_cooling, c.primordial_chemistry = 1, 1, 1
+    c.metal_cooling, c.UVbackground, c.HydrogenFractionByMass = 0, 0, X
+    c.comoving_coordinates, c.a_units, c.a_value = 0, 1.0, 1.0
+    c.density_units, c.length_units, c.time_units = constants.m_H, 1.0, 1.0
+    c.set_velocity_units()
+    c.initialize()
+    fc = FluidContainer(c, rho.size)
+    fc["density"][:] = rho / constants.m_H
+    for key, name in [("HI", "HI_density"), ("HII", "HII_density"), ("HeI", "HeI_density"),
+                      ("HeII", "HeII_density"), ("HeIII", "HeIII_density"), ("e", "e_density")]:
+        fc[name][:] = sp[key] / constants.m_H
+    fc["internal_energy"][:] = u / c.velocity_units**2
+    for f in ("x_velocity", "y_velocity", "z_velocity"):
+        fc[f][:] = 0.0
+    return c, fc
+
+
+def main(n=100_000):
+    T, rho = cells(n)
+    net = Cooling(rates="abel97")
+    tab = Cooling(mode="table", table=default_table_path("cie"))
+    u = 1.5 * constants.k_B * T / (0.6 * constants.m_H)
+    sp = net.equilibrium_species(rho, u)
+    u = u * 0.6 / net.mean_molecular_weight(rho, u, species=sp)  # exact T with the equilibrium mu
+    sp = net.equilibrium_species(rho, u)
+    t_cool = net.cooling_time(rho, u, species=sp)
+    dt = 0.1 * np.median(np.abs(t_cool))
+    rows = []
+    rows.append(("coolkit network cooling_time", best(lambda: net.cooling_time(rho, u, species=sp))))
+    rows.append(("coolkit table   cooling_time", best(lambda: tab.cooling_time(rho, u))))
+
+    def solve_net():
+        uu, ss = u.copy(), {k: v.copy() for k, v in sp.items()}
+        net.solve(rho, uu, dt, species=ss)
+
+    def solve_tab():
+        tab.solve(rho, u.copy(), dt)
+
+    rows.append(("coolkit network solve (dt=0.1 med t_cool)", best(solve_net, 1)))
+    rows.append(("coolkit table   solve (dt=0.1 med t_cool)", best(solve_tab)))
+    try:
+        c, fc = grackle_setup(rho, u, sp)
+        rows.append(("grackle calculate_cooling_time", best(fc.calculate_cooling_time)))
+
+        def solve_grackle():
+            _, fc2 = grackle_setup(rho, u, sp)
+            t0 = time.perf_counter()
+            fc2.solve_chemistry(dt)
+            return time.perf_counter() - t0
+
+        rows.append(("grackle solve_chemistry (dt=0.1 med t_cool)", min(solve_grackle() for _ in range(1))))
+    except ImportError:
+        print("gracklepy not installed: Grackle rows skipped")
+    print(f"N = {n} cells")
+    print(f"{'call':46s} {'ns/cell':>10s}")
+    for name, t in rows:
+        print(f"{name:46s} {t / n * 1e9:10.1f}")
+    subcycling(tab, rho[:2000], u[:2000], t_cool[:2000])
+
+
+def subcycling(tab, rho, u, t_cool):
+    """Exact integration vs explicit (RK2 midpoint) sub-cycling of the same model rate over dt = t_cool/2,
+    until the sub-cycled result agrees with the exact one to 1e-4 in u."""
+    ex = tab._exact
+    nH = X * rho / constants.m_H
+    dt = 0.5 * np.abs(t_cool)
+    ex.advance(u, dt, nH, rho)  # compile (numba) outside the timing
+    t_exact = best(lambda: ex.advance(u, dt, nH, rho))
+    exact = ex.advance(u, dt, nH, rho)
+    for n_sub in (10, 100, 1000, 10000):
+        t0 = time.perf_counter()
+        v = u.copy()
+        h = dt / n_sub
+        for _ in range(n_sub):
+            R1, _ = ex.rate_and_temperature(v, nH, rho)
+            mid = np.maximum(v - 0.5 * h * R1, 1e-30)
+            R2, _ = ex.rate_and_temperature(mid, nH, rho)
+            v = np.maximum(v - h * R2, 1e-30)
+        t_sub = time.perf_counter() - t0
+        err = np.max(np.abs(v / exact - 1.0))
+        print(f"sub-cycling RK2 x{n_sub:5d}: max rel err {err:.2e}, {t_sub / u.size * 1e9:9.0f} ns/cell, "
+              f"{2 * n_sub} rate evaluations/cell; exact: {t_exact / u.size * 1e9:.0f} ns/cell")
+        if err < 1e-4:
+            break
+
+
+if __name__ == "__main__":
+    main(int(float(sys.argv[1])) if len(sys.argv) > 1 else 100_000)
