@@ -8,6 +8,9 @@
 # Case A is the default (Grackle's CaseBRecombination = 0).
 # Differences from Grackle, kept on purpose: dielectronic recombination
 # (dr_HeII) is included in case B too (Grackle's case-B k4 drops it).
+# HeIII recombination cooling: the published HG97 amplitude is 8 x the HII one;
+# hydrogenic scaling beta_Z(T) = Z^3 beta_H(T/Z^2) would give 2 x. Kept as published
+# (as Grackle, RABACUS and Dengo compute it); see docs/physics/recombination.rst.
 name: abel97
 title: Abel et al. 1997 / Anninos et al. 1997 (Enzo/Grackle 6-species network)
 reference: Abel, Anninos, Zhang & Norman 1997, New Astron. 2, 181; Anninos, Zhang, Abel & Norman 1997, New Astron. 2, 209

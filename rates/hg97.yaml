@@ -5,6 +5,9 @@
 # (optically thin IGM, the usual choice for cooling tables).
 # HG97 gives no free-free term: it is taken from KWH96 (1.42e-27, eq. 23 Gaunt factor).
 # Compton: HG97 quote Peebles (1993); coolkit's general form is that expression.
+# HeIII recombination cooling: the published HG97 amplitude is 8 x the HII one;
+# hydrogenic scaling beta_Z(T) = Z^3 beta_H(T/Z^2) would give 2 x. Kept as published
+# (as Grackle, RABACUS and Dengo compute it); see docs/physics/recombination.rst.
 name: hg97
 title: Hui & Gnedin 1997
 reference: Hui & Gnedin 1997, MNRAS 292, 27, Appendix A

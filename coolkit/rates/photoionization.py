@@ -464,7 +464,8 @@ def powerlaw_rates_osterbrock(J21: float = 1.0, alpha: float = 1.0) -> PhotoRate
     Katz, Weinberg & Hernquist 1996, ApJS 105, 19 for the background).
 
     With J_UV = J21 1e-21, t = nu_th/nu and the integrals of
-    :func:`hydrogenic_powerlaw_integrals`:
+    :func:`hydrogenic_powerlaw_integrals`::
+
       Gamma_HI   = (4 pi J_UV a0 / h) I_ion
       eps_HI     = (4 pi J_UV a0 / h) h nu_HI I_heat
       Gamma_HeII = Gamma_HI (nu_HI/nu_HeII)^alpha / 4
@@ -472,6 +473,7 @@ def powerlaw_rates_osterbrock(J21: float = 1.0, alpha: float = 1.0) -> PhotoRate
       Gamma_HeI  = (4 pi J_UV a_T/h) (nu_HI/nu_HeI)^alpha [b/(alpha+s) + (1-b)/(alpha+s+1)]
       eps_HeI    = (4 pi J_UV a_T/h) h nu_HeI (nu_HI/nu_HeI)^alpha
                    [b/(alpha+s-1) + (1-2b)/(alpha+s) - (1-b)/(alpha+s+1)]
+
     Valid for alpha > 1 - s = -1.05 (convergence of eps_HeI).
     """
     s, b = OSTERBROCK_HeI_S, OSTERBROCK_HeI_BETA

@@ -1,0 +1,217 @@
+"""Build-time generation for the coolkit docs (a local Sphinx extension).
+
+At ``builder-inited`` this extension, in order:
+
+1. writes one reStructuredText fragment per process of
+   :data:`coolkit.rates.catalogue.PROCESSES` (plus Compton) into
+   ``_generated/tables/<process>.inc``: a table of what every built-in rate
+   set uses for that process (form, parameters, validity range, reference),
+   read from the rate-set files themselves, so the tables cannot drift from
+   the data;
+2. runs ``figures/make_figures.py`` (PNGs into ``_generated/figures/``) and
+   every tutorial script ``tutorials/*.py`` / ``tutorials/*.sh`` (in
+   parallel), capturing each tutorial's output (stdout and stderr, merged)
+   into ``_generated/tutorials/<script name>.out``. Tutorials run with the
+   working directory ``_generated/tutorials/``, so files they write (CSV,
+   PNG) can be shown in the page.
+
+Any script that exits non-zero raises :class:`TutorialError`, which aborts
+the Sphinx build with the script's output: a broken tutorial or figure can
+never be published.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from sphinx.util import logging
+
+logger = logging.getLogger(__name__)
+
+DOCS = Path(__file__).resolve().parents[1]
+GENERATED = DOCS / "_generated"
+#: Per-script time limit [s]; the whole docs build should stay near 1-2 min.
+TIMEOUT = 300
+
+
+class TutorialError(RuntimeError):
+    """A build-time script (tutorial or figure generator) failed."""
+
+
+# --------------------------------------------------------------------------
+# rate-set tables
+# --------------------------------------------------------------------------
+
+def _fmt_value(value) -> str:
+    if isinstance(value, tuple):
+        return f"{len(value)} polynomial coefficients c_0 ... c_{len(value) - 1}"
+    return _num(value, 6)
+
+
+def _num(value: float, digits: int) -> str:
+    """``1e+09`` -> ``1e9``, ``5.5e+03`` -> ``5.5e3``."""
+    text = f"{value:.{digits}g}"
+    return text.replace("e+0", "e").replace("e+", "e").replace("e-0", "e-")
+
+
+def _units(text: str) -> str:
+    """``cm^3 s^-1`` -> reST with superscripts."""
+    return re.sub(r"\^(-?[0-9/]+)", r"\\ :sup:`\1`", text)
+
+
+def _entry_row(set_name: str, case: str, entry) -> list[str]:
+    form = entry.form
+    params = ", ".join(f"{k} = {_fmt_value(v)}" for k, v in entry.params.items()) or "--"
+    if entry.scale != 1.0:
+        params += f"; times {_num(entry.scale, 5)}"
+    lo, hi = entry.T_range
+    return [
+        f"``{set_name}``",
+        case,
+        f":func:`{form} <coolkit.rates.{form}>`",
+        params,
+        f"{_num(lo, 3)} \u2013 {_num(hi, 3)}",
+        entry.outside,
+        entry.reference,
+    ]
+
+
+def _list_table(header: list[str], rows: list[list[str]], widths: str) -> str:
+    lines = [".. list-table::", "   :header-rows: 1", f"   :widths: {widths}", "   :class: ratesets", ""]
+    for row in [header, *rows]:
+        lines.append(f"   * - {row[0]}")
+        lines.extend(f"     - {cell}" for cell in row[1:])
+    return "\n".join(lines) + "\n"
+
+
+def write_rate_tables(outdir: Path) -> list[str]:
+    """One ``<process>.inc`` per catalogue process, and ``compton.inc``."""
+    from coolkit.rates import PROCESSES, RateSet, available
+
+    outdir.mkdir(parents=True, exist_ok=True)
+    sets = {name: RateSet.load(name) for name in available()}
+    header = ["set", "case", "form", "parameters", "T range [K]", "outside range", "reference"]
+    written = []
+    for pname, proc in PROCESSES.items():
+        rows = []
+        for sname, rs in sets.items():
+            cases = rs.cases_available if proc.case_dependent else (rs.case,)
+            for case in cases:
+                rs_case = RateSet.load(sname, case=case)
+                entry = rs_case.entries.get(pname)
+                if entry is None:
+                    rows.append([f"``{sname}``", case if proc.case_dependent else "--",
+                                 "not in this set (counts as 0)", "--", "--", "--", "--"])
+                else:
+                    rows.append(_entry_row(sname, case if proc.case_dependent else "--", entry))
+        dens = r" \times ".join(f"n_{{\\rm {d}}}" if d != "ff_ions" else
+                                r"(n_{\rm HII} + n_{\rm HeII} + 4 n_{\rm HeIII})" for d in proc.densities)
+        text = (
+            f".. rubric:: ``{pname}``: {proc.description}\n\n"
+            f"Coefficient in {_units(proc.units)}, multiplied by :math:`{dens}`"
+            f"{'' if proc.required else ' (optional: a set may omit it)'}.\n\n"
+            + _list_table(header, rows, "8 4 18 28 10 8 24")
+        )
+        (outdir / f"{pname}.inc").write_text(text, encoding="utf-8")
+        written.append(pname)
+    rows = []
+    for sname, rs in sets.items():
+        params = ", ".join(f"{k} = {_fmt_value(v)}" for k, v in rs.compton_params.items()) or "--"
+        func = {"compton.general": "compton_general", "compton.kwh96": "compton_kwh96"}[rs.compton_form]
+        rows.append([f"``{sname}``", f":func:`{rs.compton_form} <coolkit.rates.compton.{func}>`",
+                     params, rs.compton_reference])
+    text = (".. rubric:: Compton exchange with the CMB (per free electron, erg s\\ :sup:`-1`)\n\n"
+            + _list_table(["set", "form", "parameters", "reference"], rows, "10 25 20 45"))
+    (outdir / "compton.inc").write_text(text, encoding="utf-8")
+    written.append("compton")
+    return written
+
+
+# --------------------------------------------------------------------------
+# scripts: figures and tutorials
+# --------------------------------------------------------------------------
+
+def _environment() -> dict[str, str]:
+    env = dict(os.environ)
+    # The ``coolkit`` console script lives next to the interpreter running Sphinx.
+    env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
+    env["MPLBACKEND"] = "Agg"
+    env["PYTHONUNBUFFERED"] = "1"
+    env.setdefault("COOLKIT_DOCS_REFERENCE", str(DOCS.parent.parent / "shared" / "reference"))
+    return env
+
+
+def _command(script: Path) -> list[str]:
+    if script.suffix == ".py":
+        return [sys.executable, str(script)]
+    if script.suffix == ".sh":
+        # xtrace with PS4='$ ' echoes each command before its output, like a console
+        # session. PS4 is set inside the shell: bash ignores PS4 from the environment
+        # when run as root.
+        body = script.read_text(encoding="utf-8")
+        return ["bash", "-euo", "pipefail", "-c", "PS4='$ '\nset -x\n" + body]
+    raise TutorialError(f"{script}: unknown script type (expected .py or .sh)")
+
+
+def run_scripts() -> dict[str, float]:
+    """Run the figure script and every tutorial in parallel; raise on any failure."""
+    fig_dir = GENERATED / "figures"
+    tut_dir = GENERATED / "tutorials"
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    tut_dir.mkdir(parents=True, exist_ok=True)
+    env = _environment()
+    jobs = []
+    fig_script = DOCS / "figures" / "make_figures.py"
+    jobs.append((fig_script, [sys.executable, str(fig_script), str(fig_dir)], fig_dir / "make_figures.log", env))
+    for script in sorted((DOCS / "tutorials").glob("*")):
+        if script.suffix in (".py", ".sh"):
+            jobs.append((script, _command(script), tut_dir / f"{script.name}.out",
+                         env))
+    running = []
+    for script, cmd, out_path, job_env in jobs:
+        handle = open(out_path, "w", encoding="utf-8")
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(cmd, cwd=tut_dir, env=job_env, stdout=handle, stderr=subprocess.STDOUT)
+        running.append((script, proc, handle, out_path, t0))
+    durations, failures = {}, []
+    deadline = time.perf_counter() + TIMEOUT
+    pending = list(running)
+    while pending:
+        for item in list(pending):
+            script, proc, handle, out_path, t0 = item
+            rc = proc.poll()
+            if rc is None and time.perf_counter() > deadline:
+                proc.kill()
+                proc.wait()
+                rc = f"timeout after {TIMEOUT} s"
+            if rc is None:
+                continue
+            pending.remove(item)
+            handle.close()
+            durations[script.name] = time.perf_counter() - t0
+            if rc != 0:
+                failures.append(f"{script.relative_to(DOCS)} failed ({rc}); output:\n"
+                                + out_path.read_text(encoding="utf-8")[-4000:])
+        time.sleep(0.05)
+    if failures:
+        raise TutorialError("\n\n".join(failures))
+    return durations
+
+
+def _on_builder_inited(app) -> None:
+    t0 = time.perf_counter()
+    tables = write_rate_tables(GENERATED / "tables")
+    durations = run_scripts()
+    summary = ", ".join(f"{k} {v:.1f} s" for k, v in durations.items())
+    logger.info(f"[coolkit_docs] {len(tables)} rate tables; scripts: {summary}; "
+                f"total {time.perf_counter() - t0:.1f} s")
+
+
+def setup(app):
+    app.connect("builder-inited", _on_builder_inited)
+    return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}
