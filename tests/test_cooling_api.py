@@ -1,0 +1,156 @@
+"""coolkit.Cooling: unit invariance, safety (bad input, threads), network mode against the solver."""
+
+import threading
+
+import numpy as np
+import pytest
+
+from coolkit import CodeUnits, Cooling, constants
+
+N_H, T0, X = np.array([1e-3, 0.1, 10.0]), 1e6, 0.76
+
+
+def _state(units: CodeUnits):
+    """The same physical cells expressed in ``units``."""
+    rho = N_H * constants.m_H / X
+    u = 1.5 * constants.k_B * T0 / (0.6 * constants.m_H)
+    return rho / units.density_cgs, np.full(3, u / units.specific_energy_cgs)
+
+
+UNIT_SYSTEMS = [
+    CodeUnits(),
+    CodeUnits(density=1.67e-24, length=constants.kpc, time=1e6 * constants.yr),
+    CodeUnits(density=1.67e-27, length=constants.Mpc, time=1e9 * constants.yr),
+    CodeUnits(density=1.67e-27, length=constants.Mpc, time=1e9 * constants.yr, a=0.25, comoving=True),
+]
+
+
+@pytest.mark.parametrize("units", UNIT_SYSTEMS[1:])
+def test_same_physics_in_any_units(units):
+    """Physical u, T and t_cool after a step agree with CGS to 1e-10."""
+    answers = []
+    for un in (UNIT_SYSTEMS[0], units):
+        c = Cooling(rates="abel97", units=un)
+        rho, u = _state(un)
+        sp = c.equilibrium_species(rho, u)
+        dt = 3e13 / un.time
+        c.solve(rho, u, dt, species=sp)
+        answers.append((u * un.specific_energy_cgs, c.temperature(rho, u, species=sp),
+                        c.cooling_time(rho, u, species=sp) * un.time,
+                        sp["HII"] * un.density_cgs))
+    for a, b in zip(*answers):
+        np.testing.assert_allclose(b, a, rtol=1e-10)
+
+
+def test_bad_input_names_argument_and_leaves_arrays_untouched():
+    c = Cooling(rates="kwh96")
+    rho, u = _state(CodeUnits())
+    sp = c.equilibrium_species(rho, u)
+    cases = [
+        (dict(density=np.array([rho[0], -1.0, rho[2]])), r"density\[1\] = -1.0"),
+        (dict(internal_energy=np.array([u[0], np.nan, u[2]])), r"internal_energy\[1\] = nan"),
+        (dict(dt=-1.0), r"dt\[0\] = -1.0"),
+        (dict(density=rho[:2]), "shape"),
+    ]
+    for change, message in cases:
+        args = dict(density=rho.copy(), internal_energy=u.copy(), dt=1e12)
+        args.update(change)
+        before_u, before_sp = args["internal_energy"].copy(), {k: v.copy() for k, v in sp.items()}
+        with pytest.raises(ValueError, match=message):
+            c.solve(args["density"], args["internal_energy"], args["dt"], species=sp)
+        np.testing.assert_array_equal(args["internal_energy"], before_u)
+        for k in sp:
+            np.testing.assert_array_equal(sp[k], before_sp[k])
+    with pytest.raises(ValueError, match="species is missing"):
+        c.cooling_time(rho, u, species={"HI": rho})
+
+
+def test_floor_option_replaces_non_positive():
+    c = Cooling(rates="kwh96", bad_input="floor", density_floor=1e-30, energy_floor=1e10)
+    rho, u = _state(CodeUnits())
+    assert np.all(np.isfinite(c.pressure(np.array([0.0, 1e-24]), np.array([-5.0, 1e12]))))
+    with pytest.raises(ValueError, match="not finite"):
+        c.pressure(np.array([np.nan]), np.array([1e12]))
+
+
+def test_dt_zero_returns_input_exactly():
+    c = Cooling(rates="hg97")
+    rho, u = _state(CodeUnits())
+    sp = c.equilibrium_species(rho, u)
+    u0, sp0 = u.copy(), {k: v.copy() for k, v in sp.items()}
+    c.solve(rho, u, 0.0, species=sp)
+    np.testing.assert_array_equal(u, u0)
+    for k in sp:
+        np.testing.assert_array_equal(sp[k], sp0[k])
+
+
+def test_threads_give_identical_results():
+    c = Cooling(rates="abel97")
+    rng = np.random.default_rng(1)
+    rho = 10 ** rng.uniform(-4, 2, 500) * constants.m_H / X
+    u = 1.5 * constants.k_B * 10 ** rng.uniform(4, 8, 500) / (0.6 * constants.m_H)
+    sp = c.equilibrium_species(rho, u)
+
+    def work(out, i):
+        uu, ss = u.copy(), {k: v.copy() for k, v in sp.items()}
+        c.solve(rho, uu, 1e13, species=ss)
+        out[i] = (uu, c.cooling_time(rho, uu, species=ss))
+
+    serial = [None]
+    work(serial, 0)
+    results = [None] * 4
+    threads = [threading.Thread(target=work, args=(results, i)) for i in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results:
+        np.testing.assert_array_equal(r[0], serial[0][0])
+        np.testing.assert_array_equal(r[1], serial[0][1])
+
+
+def test_equilibrium_species_consistent_with_temperature():
+    """equilibrium_species gives the CIE state at the T that u implies with that state's mu."""
+    from coolkit import equilibrium
+
+    c = Cooling(rates="kwh96")
+    rho, u = _state(CodeUnits())
+    sp = c.equilibrium_species(rho, u)
+    T = c.temperature(rho, u, species=sp)
+    ref = equilibrium(T, N_H, rates="kwh96").x
+    np.testing.assert_allclose(sp["HII"] / constants.m_H / N_H, ref.HII, rtol=1e-9)
+    np.testing.assert_allclose(sp["e"] / constants.m_H / N_H, ref.e, rtol=1e-9)
+
+
+def test_cooling_time_sign_with_heating_hook():
+    c = Cooling(rates="kwh96", specific_heating=1e6)  # erg/g/s, far above cooling at this state
+    rho, u = _state(CodeUnits())
+    sp = c.equilibrium_species(rho, u)
+    assert np.all(c.cooling_time(rho, u, species=sp) < 0)
+
+
+@pytest.mark.parametrize("units", UNIT_SYSTEMS[1:])
+def test_table_mode_same_physics_in_any_units(units):
+    """Table mode (default CIE table, exact integration): physical answers agree with CGS to 1e-10."""
+    from coolkit.tables import default_table_path
+
+    answers = []
+    for un in (UNIT_SYSTEMS[0], units):
+        c = Cooling(mode="table", table=default_table_path("cie"), units=un)
+        rho, u = _state(un)
+        t_cool = c.cooling_time(rho, u) * un.time
+        c.solve(rho, u, 3e13 / un.time)
+        answers.append((u * un.specific_energy_cgs, c.temperature(rho, u), t_cool))
+    for a, b in zip(*answers):
+        np.testing.assert_allclose(b, a, rtol=1e-10)
+
+
+def test_table_mode_out_of_range_policy():
+    from coolkit.tables import default_table_path
+
+    c = Cooling(mode="table", table=default_table_path("cie"))
+    rho = np.array([1e-40])  # n_H far below the table
+    with pytest.raises(ValueError, match="outside the table range"):
+        c.cooling_time(rho, np.array([1e13]))
+    clipped = Cooling(mode="table", table=default_table_path("cie"), out_of_range="clip")
+    assert np.isfinite(clipped.cooling_time(rho, np.array([1e13]))).all()

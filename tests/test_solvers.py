@@ -1,0 +1,216 @@
+"""The non-equilibrium equations and the fast solver.
+
+References (independent of the solver): the network's own
+ionization_balance / heating_cooling (a different code path, exact rates),
+finite differences for the Jacobian, the equilibrium solver for the
+long-time limit, CVODE (tests/test_cvode.py) and Cantera
+(tests/test_cantera.py), and analytic limits (adiabatic compression
+T ~ rho^(2/3); constant heating of fully ionized gas).
+"""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from coolkit import constants
+from coolkit.equilibrium import equilibrium
+from coolkit.network import Abundances, Network
+from coolkit.rates.photoionization import PhotoRates
+from coolkit.solvers import ConvergenceError, FastSolver
+from coolkit.solvers.inputs import prepare
+from coolkit.solvers.odes import derive, grouped_coefficients, rhs
+from coolkit.solvers.table import RateTable
+
+NET = Network("kwh96")
+NET_UVB = Network("hg97", uvb="powerlaw:J21=0.1,alpha=1")
+SOLVER = FastSolver(NET)
+#: Loose tolerances for property tests (conservation and positivity hold at any tolerance).
+LOOSE = FastSolver(NET, rtol=1e-3, atol=1e-8)
+Y = NET.y
+
+
+def _random_cells(n, seed, network=NET):
+    rng = np.random.default_rng(seed)
+    T = 10 ** rng.uniform(4, 8, n)
+    nH = 10 ** rng.uniform(-4, 2, n)
+    a = rng.uniform(0, 1, n)
+    fr = rng.dirichlet([1, 1, 1], n)
+    return T, nH, {"HII": a, "HeII": fr[:, 1] * network.y, "HeIII": fr[:, 2] * network.y}
+
+
+@pytest.mark.parametrize("mode", ["isochoric", "isobaric"])
+def test_rhs_matches_network(mode):
+    """Species and energy derivatives equal the network's balance and net cooling."""
+    net = NET_UVB
+    T, nH, x = _random_cells(50, 1, net)
+    cells = prepare(net, 1.0, nH, x, T=T, mode=mode)
+    d = derive(cells.s0, np.zeros(50), cells.params, net.y, mode)
+    f = rhs(cells.s0, np.zeros(50), cells.params, grouped_coefficients(net, d.T), net.y, mode, d=d)
+    ab = Abundances.from_ionized(x["HII"], x["HeII"], x["HeIII"], net.y)
+    k = net.coefficients(T)
+    photo = net.photo_rates(0.0)
+    ref = net.ionization_balance(net.ionization_rates(k, ab.e * nH, photo), ab)
+    for i in range(3):
+        np.testing.assert_allclose(f[i], ref[i], rtol=1e-12, atol=1e-30)
+    net_rate = net.heating_cooling(T, nH, ab, 0.0).net
+    factor = 2.0 / 3.0 if mode == "isochoric" else 2.0 / 5.0
+    np.testing.assert_allclose(f[3], -factor * net_rate / (nH * constants.k_B), rtol=1e-12)
+
+
+@pytest.mark.parametrize("mode, s", [("isochoric", 0.0), ("isochoric", 3e-14), ("isobaric", 0.0),
+                                     ("isothermal", 0.0)])
+def test_jacobian_matches_finite_differences(mode, s):
+    net = Network("abel97", uvb="powerlaw:J21=0.1,alpha=1")
+    table = RateTable(net)
+    T, nH, x = _random_cells(40, 2, net)
+    cells = prepare(net, 1.0, nH, x, T=T, mode=mode, dlnrho_dt=s if mode == "isochoric" else None,
+                    heating=1e-27 * nH)
+    t = np.full(40, 1e12)
+
+    def f_of(state, tt=t):
+        d = derive(state, tt, cells.params, net.y, mode)
+        return rhs(state, tt, cells.params, table(d.T)[0], net.y, mode, d=d)
+
+    d = derive(cells.s0, t, cells.params, net.y, mode)
+    k, dk = table(d.T)
+    _, J, f_t = rhs(cells.s0, t, cells.params, k, net.y, mode, dk=dk, d=d)
+    for j in range(4):
+        step = 1e-7 * max(1e-3, 1.0) if j < 3 else 1e-7 * cells.s0[3]
+        plus, minus = cells.s0.copy(), cells.s0.copy()
+        plus[j] += step
+        minus[j] -= step
+        fd = (f_of(plus) - f_of(minus)) / (2 * step)
+        scale = np.abs(J).max(axis=1) + 1e-300
+        assert np.max(np.abs(fd - J[:, j]) / scale) < 1e-5, (mode, j)
+    fd_t = (f_of(cells.s0, t * (1 + 1e-7)) - f_of(cells.s0, t * (1 - 1e-7))) / (2e-7 * t)
+    assert np.max(np.abs(fd_t - f_t) / (np.abs(f_t) + np.abs(J).max(axis=1) * 1e-3 + 1e-300)) < 1e-5
+
+
+def test_table_matches_exact_rates_and_numpy_path():
+    table = RateTable(NET)
+    T = np.logspace(4, 9, 20001)[1:-1]
+    k, dk = table(T)
+    exact = grouped_coefficients(NET, T)
+    live = exact > 1e-40
+    assert np.max(np.abs(k[live] / exact[live] - 1)) < 1e-6
+    k2, dk2 = table.lookup_numpy(T)
+    np.testing.assert_allclose(k, k2, rtol=1e-12)
+    np.testing.assert_allclose(dk, dk2, rtol=1e-10, atol=1e-300)
+
+
+@pytest.mark.parametrize("network", [NET, NET_UVB], ids=["cie", "uvb"])
+def test_long_time_limit_is_equilibrium(network):
+    T = np.array([1.5e4, 3e4, 1e5, 3e5, 1e6, 1e7])
+    nH = np.array([1e-3, 0.1, 1.0, 10.0, 0.01, 1e-2])
+    x0 = {"HII": np.full(6, 0.5), "HeII": np.full(6, network.y / 3), "HeIII": np.full(6, network.y / 3)}
+    r = FastSolver(network).advance(1e20, nH, x0, T=T, mode="isothermal")  # default tolerances
+    eq = equilibrium(T, nH, rates=network).x
+    # HI and HeI are 1 - x_HII and y - x_HeII - x_HeIII: round-off ~1e-16 absolute, so
+    # below ~1e-10 the comparison is absolute (1e-16 / 1e-10 = 1e-6 relative).
+    for name in ("HI", "HII", "HeI", "HeII", "HeIII", "e"):
+        np.testing.assert_allclose(getattr(r.x, name), getattr(eq, name), rtol=1e-6, atol=1e-16, err_msg=name)
+    np.testing.assert_array_equal(r.T, T)
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.integers(0, 10_000), st.sampled_from(["isochoric", "isobaric"]),
+       st.floats(-2, 0.5))
+def test_conservation_and_positivity(seed, mode, log_dt_over_tcool):
+    T, nH, x = _random_cells(32, seed)
+    dt = 10.0 ** log_dt_over_tcool * 1e5 * 3.15e7 / nH  # ~ a cooling time at 1e6 K
+    r = LOOSE.advance(dt, nH, x, T=T, mode=mode)
+    xs = r.x
+    for v in xs:
+        assert np.all(v >= 0)
+    np.testing.assert_allclose(xs.HI + xs.HII, 1.0, rtol=0, atol=1e-10)
+    np.testing.assert_allclose((xs.HeI + xs.HeII + xs.HeIII) / Y, 1.0, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(xs.e, xs.HII + xs.HeII + 2 * xs.HeIII, rtol=1e-10, atol=0)
+    assert np.all(np.isfinite(r.T)) and np.all(r.T >= LOOSE.T_floor)
+    if mode == "isobaric":  # p = n_H (1 + y + x_e) k T is conserved
+        p0 = nH * (1 + Y + x["HII"] + x["HeII"] + 2 * x["HeIII"]) * T
+        np.testing.assert_allclose(r.n_H * (1 + Y + xs.e) * r.T, p0, rtol=1e-12)
+
+
+def test_dt_zero_returns_input_exactly():
+    T, nH, x = _random_cells(20, 3)
+    x_in = {k: v.copy() for k, v in x.items()}
+    dt = np.where(np.arange(20) % 2 == 0, 0.0, 1e13)
+    r = LOOSE.advance(dt, nH, x, T=T)
+    even = slice(0, None, 2)
+    np.testing.assert_array_equal(r.T[even], T[even])
+    np.testing.assert_array_equal(r.n_H[even], nH[even])
+    for k in x:
+        np.testing.assert_array_equal(getattr(r.x, k)[even], x[k][even])
+        np.testing.assert_array_equal(x[k], x_in[k])  # inputs untouched
+    u = LOOSE.advance(0.0, nH, x, u=np.full(20, 1e13)).u
+    np.testing.assert_array_equal(u, 1e13)
+
+
+def test_two_half_steps_equal_one_step():
+    T, nH, x = _random_cells(30, 4)
+    solver = FastSolver(NET, rtol=1e-5, atol=1e-10)
+    dt = 1e4 * 3.15e7 / nH
+    one = solver.advance(dt, nH, x, T=T)
+    half = solver.advance(dt / 2, nH, x, T=T)
+    two = solver.advance(dt / 2, half.n_H, half.x, T=half.T)
+    np.testing.assert_allclose(two.T, one.T, rtol=1e-4)
+    for k in ("HII", "HeII", "HeIII"):
+        np.testing.assert_allclose(getattr(two.x, k), getattr(one.x, k), rtol=1e-3, atol=1e-10)
+
+
+def test_adiabatic_compression():
+    """No cooling to speak of at n_H = 1e-12: T ~ rho^(2/3) (monatomic adiabat)."""
+    x = {"HII": 1.0, "HeII": 0.0, "HeIII": Y}
+    s, dt = 1e-13, 1e13  # rho grows by e
+    r = SOLVER.advance(dt, 1e-12, x, T=1e7, dlnrho_dt=s)
+    assert r.n_H == pytest.approx(1e-12 * np.e, rel=1e-12)
+    assert r.T == pytest.approx(1e7 * np.exp(2.0 / 3.0), rel=1e-4)
+
+
+def test_extra_heating_of_ionized_gas():
+    """Constant heating per H: w grows by (2/3) q dt / k_B (cooling negligible at n_H = 1e-12)."""
+    nH, q, dt = 1e-12, 1e-24, 1e14  # q per H [erg/s]
+    x = {"HII": 1.0, "HeII": 0.0, "HeIII": Y}
+    r = SOLVER.advance(dt, nH, x, T=1e7, heating=q * nH)
+    N = 1 + Y + 1 + 2 * Y
+    assert r.T == pytest.approx(1e7 + (2.0 / 3.0) * q * dt / constants.k_B / N, rel=1e-4)
+
+
+def test_per_cell_photo_rates():
+    T, nH, x = _random_cells(2, 5, NET_UVB)
+    bg = NET_UVB.photo_rates(0.0)
+    photo = PhotoRates(*(np.array([0.0, v]) for v in bg))
+    solver = FastSolver(NET_UVB, rtol=1e-3, atol=1e-8)
+    both = solver.advance(1e13, nH, x, T=T, photo=photo)
+    dark = solver.advance(1e13, nH[0], {k: v[0] for k, v in x.items()}, T=T[0], photo=PhotoRates.zero())
+    lit = solver.advance(1e13, nH[1], {k: v[1] for k, v in x.items()}, T=T[1])
+    assert both.T[0] == pytest.approx(float(dark.T), rel=1e-6)
+    assert both.T[1] == pytest.approx(float(lit.T), rel=1e-6)
+
+
+def test_failures_are_reported_not_committed():
+    T, nH, x = _random_cells(10, 6)
+    solver = FastSolver(NET, max_steps=2)
+    with pytest.raises(ConvergenceError) as info:
+        solver.advance(1e16, nH, x, T=T)
+    err = info.value
+    assert err.indices.size > 0 and "failed to converge" in str(err)
+    r = solver.advance(1e16, nH, x, T=T, raise_on_failure=False)
+    np.testing.assert_array_equal(np.flatnonzero(r.failed), err.indices)
+    np.testing.assert_array_equal(r.T[r.failed], T[r.failed])
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"dt": -1.0}, r"dt\[0\] = -1.0"),
+    ({"n_H": [1.0, 0.0]}, r"n_H\[1\] = 0.0"),
+    ({"T": [1e4, np.nan]}, r"T\[1\] = nan"),
+    ({"x": {"HII": 1.5, "HeII": 0.0, "HeIII": 0.0}}, r"x_HII\[0\] = 1.5"),
+    ({"x": {"HII": 1.0, "HeII": 0.06, "HeIII": 0.06}}, r"x_HeII \+ x_HeIII"),
+    ({"mode": "adiabatic"}, "mode='adiabatic'"),
+    ({"u": 1e12}, "exactly one of T"),
+])
+def test_bad_input_names_argument(kwargs, match):
+    args = {"dt": 1.0, "n_H": 1.0, "x": {"HII": 1.0, "HeII": 0.0, "HeIII": Y}, "T": 1e6}
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        SOLVER.advance(**args)
