@@ -60,7 +60,24 @@ class _Group(click.Group):
             raise click.ClickException(str(exc)) from None
 
 
-@click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
+class _MainGroup(_Group):
+    """The top-level group: sub-commands that live with their layer are imported on first use."""
+
+    LAZY = {"table": ("coolkit.tables.cli", "table"), "evolve": ("coolkit.solvers.cli", "evolve")}
+
+    def list_commands(self, ctx):
+        return sorted([*super().list_commands(ctx), *self.LAZY])
+
+    def get_command(self, ctx, name):
+        if name in self.LAZY:
+            import importlib
+
+            module, attr = self.LAZY[name]
+            return getattr(importlib.import_module(module), attr)
+        return super().get_command(ctx, name)
+
+
+@click.group(cls=_MainGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="coolkit")
 def main():
     """coolkit: heating, cooling and ionization of primordial (H, He) gas.
@@ -218,12 +235,3 @@ def validate(problems, solver, N, out):
     run(problems or ("all",), solver=solver, N=N, out=out)
     click.echo(f"report written to {out}/report.md")
 
-
-def _register_subcommands() -> None:
-    """Sub-command groups that live with the layer they drive."""
-    from .tables.cli import table
-
-    main.add_command(table)
-
-
-_register_subcommands()
