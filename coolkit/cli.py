@@ -169,13 +169,16 @@ UVB_HELP = ("UV background: none | kwh96 | powerlaw:J21=1,alpha=1 | treecool:PAT
               help="Hydrogen number density [cm^-3].")
 @click.option("--X", "X", type=click.FloatRange(0.0, 1.0, min_open=True), default=0.76, show_default=True,
               help="Hydrogen mass fraction.")
+@click.option("--shielding", type=click.Choice(["none", "rahmati13", "jeans"]), default="none", show_default=True,
+              help="Self-shielding of the UV background: rahmati13 (Rahmati et al. 2013 fit, HI) or jeans "
+                   "(Schaye 2001 Jeans-length column, HI/HeI/HeII).")
 @click.option("--T", "T_range", default="1e4:1e8:81", show_default=True,
               help="Temperatures START:STOP:N [K], log-spaced.")
 @click.option("--format", "fmt", type=click.Choice(["table", "csv", "json"]), default="table", show_default=True)
 @click.option("-o", "--output", type=click.File("w", atomic=True), default="-", help="Output file (default: stdout).")
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None,
               help="Also write a PNG of the curve with its per-process breakdown.")
-def curve(rate_set, case, uvb, redshift, n_H, X, T_range, fmt, output, plot_path):
+def curve(rate_set, case, uvb, redshift, n_H, X, shielding, T_range, fmt, output, plot_path):
     """Equilibrium cooling curve: ionization state and every heating/cooling term vs T.
 
     Gas is in ionization equilibrium (collisional, plus photoionization by
@@ -190,11 +193,12 @@ def curve(rate_set, case, uvb, redshift, n_H, X, T_range, fmt, output, plot_path
     Examples:
       coolkit curve --rates kwh96 --T 1e4:1e8:81 --format csv
       coolkit curve --uvb kwh96 --z 3 --nH 1e-3 --plot curve.png
+      coolkit curve --uvb treecool:TREECOOL --shielding rahmati13 --nH 1e-1
     """
     from .cooling_function import cooling_curve
 
     T = _parse_T_range(T_range)
-    result = cooling_curve(T, n_H, redshift, rates=rate_set, uvb=uvb, X=X, case=case)
+    result = cooling_curve(T, n_H, redshift, rates=rate_set, uvb=uvb, X=X, case=case, shielding=shielding)
     columns = result.columns()
     if fmt == "table":
         keep = [c for c in columns if not c.startswith(("cool_", "heat_"))]
@@ -204,7 +208,12 @@ def curve(rate_set, case, uvb, redshift, n_H, X, T_range, fmt, output, plot_path
     if plot_path:
         from .plot import plot_cooling_curve
 
-        plot_cooling_curve(result, plot_path, title=f"{rate_set}, uvb={uvb}, z={redshift:g}, nH={n_H:g} cm$^{{-3}}$")
+        thin = None
+        if shielding != "none":
+            thin = cooling_curve(T, n_H, redshift, rates=rate_set, uvb=uvb, X=X, case=case)
+        plot_cooling_curve(result, plot_path, thin=thin,
+                           title=f"{rate_set}, uvb={uvb}, shielding={shielding}, z={redshift:g}, "
+                                 f"nH={n_H:g} cm$^{{-3}}$")
 
 
 @main.command()

@@ -75,6 +75,12 @@ class Cooling:
         Recombination case (network mode).
     heating, specific_heating : float or callable, optional
         User heating terms (see module docstring).
+    shielding : None, str, Shielding or callable
+        Network mode: self-shielding of the UV background (``rahmati13``,
+        ``jeans``, a callable; :mod:`coolkit.rates.shielding`). The local photo
+        rates are computed from each cell's state at the start of the step and
+        held over the step (as Grackle does). Table mode: the table's own
+        shielding applies; giving one here is an error.
     bad_input : {"raise", "floor"}
         ``raise`` (default): non-positive density or energy raises. ``floor``:
         they are replaced by ``density_floor`` / ``energy_floor`` (code units).
@@ -88,7 +94,7 @@ class Cooling:
     def __init__(self, rates="kwh96", uvb=None, redshift: float = 0.0, X: float = 0.76, mode: str = "network",
                  units: CodeUnits | None = None, table=None, gamma: float = 5.0 / 3.0, case: str | None = None,
                  heating=None, specific_heating=None, bad_input: str = "raise", density_floor: float = 0.0,
-                 energy_floor: float = 0.0, out_of_range: str = "raise"):
+                 energy_floor: float = 0.0, out_of_range: str = "raise", shielding=None):
         if mode not in MODES:
             raise ValueError(f"mode={mode!r} is invalid; accepted: {', '.join(MODES)}")
         if bad_input not in BAD_INPUT:
@@ -107,6 +113,9 @@ class Cooling:
         if bad_input == "floor" and not (self.density_floor > 0 and self.energy_floor > 0):
             raise ValueError("bad_input='floor' needs density_floor > 0 and energy_floor > 0 (code units)")
         if mode == "table":
+            if shielding is not None:
+                raise ValueError("shielding= applies in mode='network'; a table carries its own shielding "
+                                 "(set it in the table's recipe)")
             if table is None:
                 raise ValueError("mode='table' needs table= (a CoolingTable or the path of one)")
             self._init_table(table, out_of_range)
@@ -115,7 +124,7 @@ class Cooling:
 
             from .solvers.fast import FastSolver
 
-            self.network = Network(rates, uvb, X, case)
+            self.network = Network(rates, uvb, X, case, shielding)
             self.X = self.network.X
             self.y = self.network.y
             self._solver = FastSolver(self.network)
@@ -305,7 +314,8 @@ class Cooling:
         heating = None
         if self.heating is not None or self.specific_heating is not None:
             heating = rho * self._user_heating(rho, u)
-        result = self._solver.advance(dt, nH, x, u=u, z=self.redshift, heating=heating)
+        photo = self.network.local_photo_rates(self.redshift, nH, self._temperature_from(u, x), x)
+        result = self._solver.advance(dt, nH, x, u=u, z=self.redshift, heating=heating, photo=photo)
         new = {k: getattr(result.x, k) * result.n_H * _MASS_IN_MH[k] * constants.m_H for k in SPECIES_KEYS}
         return result.u, new
 
@@ -329,7 +339,8 @@ class Cooling:
             nH = self._nH(rho, sp)
             x = self._abundances(sp, nH)
             T = self._temperature_from(u, x)
-            R = self.network.heating_cooling(T, nH, x, self.redshift).net / rho
+            photo = self.network.local_photo_rates(self.redshift, nH, T, x)
+            R = self.network.heating_cooling(T, nH, x, self.redshift, photo=photo).net / rho
         return R - self._user_heating(rho, u)
 
     def _temperature_from(self, u, x):

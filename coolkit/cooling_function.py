@@ -95,7 +95,7 @@ class CoolingCurve:
 
 
 def cooling_curve(T, nH, z: float = 0.0, rates="kwh96", uvb=None, X: float = 0.76,
-                  case: str | None = None, network: Network | None = None) -> CoolingCurve:
+                  case: str | None = None, network: Network | None = None, shielding=None) -> CoolingCurve:
     """Equilibrium ionization and every heating/cooling term at (T, n_H, z).
 
     Parameters
@@ -104,7 +104,7 @@ def cooling_curve(T, nH, z: float = 0.0, rates="kwh96", uvb=None, X: float = 0.7
         Temperature [K] and hydrogen density [cm^-3], finite and > 0, broadcastable.
     z : float
         Redshift (UV background amplitude, CMB temperature).
-    rates, uvb, X, case
+    rates, uvb, X, case, shielding
         As for :func:`coolkit.equilibrium`; ignored when ``network`` is given.
     network : Network, optional
         A configured network (reuse it to avoid re-reading the rate set).
@@ -113,17 +113,17 @@ def cooling_curve(T, nH, z: float = 0.0, rates="kwh96", uvb=None, X: float = 0.7
     -------
     CoolingCurve
     """
-    network = network or Network(rates, uvb, X, case)
+    network = network or Network(rates, uvb, X, case, shielding)
     T, nH = np.broadcast_arrays(_positive("T", T), _positive("nH", nH))
     k = network.coefficients(T)
-    photo = network.photo_rates(z)
-    state = solve_equilibrium(network, T, nH, photo, k=k)
-    terms = network.heating_cooling(T, nH, state.x, z, k=k, photo=photo)
+    state = solve_equilibrium(network, T, nH, network.photo_rates(z), k=k)
+    terms = network.heating_cooling(T, nH, state.x, z, k=k, photo=state.photo)
     return CoolingCurve(T, nH, float(z), state.x, terms, network.y)
 
 
 def equilibrium_temperature(nH, z: float = 0.0, rates="kwh96", uvb=None, X: float = 0.76,
-                            case: str | None = None, T_range=(10.0, 1.0e9), points: int = 401) -> np.ndarray:
+                            case: str | None = None, T_range=(10.0, 1.0e9), points: int = 401,
+                            shielding=None) -> np.ndarray:
     """Lowest thermally stable temperature where heating equals cooling [K].
 
     The net rate (in ionization equilibrium) is evaluated on ``points``
@@ -140,7 +140,7 @@ def equilibrium_temperature(nH, z: float = 0.0, rates="kwh96", uvb=None, X: floa
     z, rates, uvb, X, case
         As for :func:`cooling_curve`.
     """
-    network = Network(rates, uvb, X, case)
+    network = Network(rates, uvb, X, case, shielding)
     nH = _positive("nH", nH)
     grid = np.logspace(np.log10(T_range[0]), np.log10(T_range[1]), points)
     net = cooling_curve(grid[:, None], nH.ravel()[None, :], z, network=network).terms.net

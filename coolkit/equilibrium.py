@@ -46,11 +46,18 @@ class EquilibriumState:
         ``|x_e - F(x_e)| / x_e`` of the electron fixed point (0 where closed form).
     iterations : int
         Iterations used (0 without a UV background).
+    photo : PhotoRates
+        The local (shielded) photo rates of each cell in the returned state.
+    shielding_iterations : int
+        Self-consistent shielding iterations (0 unless the shielding depends
+        on the abundances).
     """
 
     x: Abundances
     residual: np.ndarray
     iterations: int
+    photo: PhotoRates | None = None
+    shielding_iterations: int = 0
 
 
 def _fractions(k, n_H, x_e, photo: PhotoRates, y: float) -> Abundances:
@@ -72,17 +79,47 @@ def _collisional(k, y: float, shape) -> Abundances:
     return _fractions(k, one, one, PhotoRates.zero(), y)
 
 
-def solve_equilibrium(network: Network, T, n_H, photo: PhotoRates, tol: float = DEFAULT_TOL,
-                      k: dict | None = None) -> EquilibriumState:
-    """Equilibrium abundances for given photo rates (scalars or arrays broadcasting with T).
+#: Self-consistent shielding: tolerance on the abundances and iteration cap.
+SHIELDING_TOL, _MAX_SHIELDING_ITER = 1e-10, 500
 
-    The workhorse behind :func:`equilibrium`; use that unless you supply your own
-    (e.g. shielded) photo rates.
+
+def solve_equilibrium(network: Network, T, n_H, photo: PhotoRates, tol: float = DEFAULT_TOL,
+                      k: dict | None = None, shield: bool = True) -> EquilibriumState:
+    """Equilibrium abundances for background photo rates ``photo`` (scalars or arrays broadcasting with T).
+
+    The workhorse behind :func:`equilibrium`. With ``shield`` (default) the
+    network's shielding model attenuates ``photo`` cell by cell. When the
+    attenuation depends on the abundances (``jeans``, callables) the state is
+    found by the monotone fixed-point iteration x_{k+1} = F(x_k) from the
+    optically thin solution: F (equilibrium under the rates shielded by x) is
+    increasing in the neutral fractions, so the iterates rise monotonically
+    to the least-neutral self-consistent state; iteration stops when the
+    neutral fractions change by < 1e-10 (absolute, relative to n_H).
     """
     T, n_H = np.broadcast_arrays(np.asarray(T, dtype=float), np.asarray(n_H, dtype=float))
-    y = network.y
     k = network.coefficients(T) if k is None else k
     photo = PhotoRates(*(np.broadcast_to(np.asarray(p, dtype=float), T.shape) for p in photo))
+    shielding = network.shielding if shield else None
+    if shielding is None or shielding.name == "none":
+        return _solve_fixed_photo(network, T, n_H, photo, tol, k)
+    if not shielding.needs_abundances:
+        return _solve_fixed_photo(network, T, n_H, shielding.attenuate(photo, n_H, T), tol, k)
+    state = _solve_fixed_photo(network, T, n_H, photo, tol, k)
+    for count in range(1, _MAX_SHIELDING_ITER + 1):
+        local = PhotoRates(*(np.broadcast_to(np.asarray(p, dtype=float), T.shape)
+                             for p in shielding.attenuate(photo, n_H, T, state.x)))
+        new = _solve_fixed_photo(network, T, n_H, local, tol, k)
+        change = max(float(np.max(np.abs(a - b), initial=0.0)) for a, b in zip(new.x[:5], state.x[:5]))
+        state = EquilibriumState(new.x, new.residual, new.iterations, local, count)
+        if change <= SHIELDING_TOL:
+            return state
+    raise RuntimeError(f"self-consistent shielding did not converge in {_MAX_SHIELDING_ITER} iterations "
+                       f"(last change {change:.2e})")
+
+
+def _solve_fixed_photo(network, T, n_H, photo, tol, k) -> EquilibriumState:
+    """Equilibrium for fixed per-cell photo rates (see module docstring)."""
+    y = network.y
     x = _collisional(k, y, T.shape)
     lit = (photo.Gamma_HI > 0) | (photo.Gamma_HeI > 0) | (photo.Gamma_HeII > 0)
     residual = np.zeros(T.shape)
@@ -95,7 +132,7 @@ def solve_equilibrium(network: Network, T, n_H, photo: PhotoRates, tol: float = 
         x = Abundances(*(np.where(lit, 0.0, a) for a in x))
         for a, b in zip(x, x_lit):
             a[lit] = b
-    return EquilibriumState(x, residual, iterations)
+    return EquilibriumState(x, residual, iterations, photo)
 
 
 def _solve_electrons(k, n_H, photo, y, tol):
@@ -140,7 +177,7 @@ def _solve_electrons(k, n_H, photo, y, tol):
 
 
 def equilibrium(T, nH, z=0.0, rates="kwh96", uvb=None, X: float = 0.76, case: str | None = None,
-                tol: float = DEFAULT_TOL) -> EquilibriumState:
+                tol: float = DEFAULT_TOL, shielding=None) -> EquilibriumState:
     """Ionization equilibrium of primordial gas on arrays of (T, n_H).
 
     Parameters
@@ -163,6 +200,9 @@ def equilibrium(T, nH, z=0.0, rates="kwh96", uvb=None, X: float = 0.76, case: st
         Recombination case (default: the set's).
     tol : float
         Relative tolerance on the electron abundance (UVB only).
+    shielding : None, str, Shielding or callable
+        Self-shielding of the background: ``none`` (default), ``rahmati13``,
+        ``jeans`` or a callable (:mod:`coolkit.rates.shielding`).
 
     Returns
     -------
@@ -175,7 +215,7 @@ def equilibrium(T, nH, z=0.0, rates="kwh96", uvb=None, X: float = 0.76, case: st
     ValueError
         Non-finite or non-positive T or nH (message names the first bad index).
     """
-    network = rates if isinstance(rates, Network) else Network(rates, uvb, X, case)
+    network = rates if isinstance(rates, Network) else Network(rates, uvb, X, case, shielding)
     T = _positive("T", T)
     nH = _positive("nH", nH)
     return solve_equilibrium(network, T, nH, network.photo_rates(z), tol)

@@ -28,6 +28,7 @@ from . import species
 from .rates import PROCESSES, RateSet
 from .rates.catalogue import COOLING_NAMES
 from .rates.photoionization import PhotoRates
+from .rates.shielding import Shielding, parse_shielding
 from .rates.uvb import UVB, parse_uvb
 
 #: Radiative processes (those in Lambda = n_e n_i f(T)); Compton is separate.
@@ -120,17 +121,26 @@ class Network:
         Hydrogen mass fraction, in (0, 1]; He: ``y = (1 - X) / (4 X)``.
     case : {"A", "B"}, optional
         Recombination case (default: the rate set's).
+    shielding : None, str, Shielding or callable
+        Self-shielding of the background (:mod:`coolkit.rates.shielding`):
+        ``none`` (default), ``rahmati13``, ``jeans`` or a callable.
     """
 
-    def __init__(self, rates="kwh96", uvb=None, X: float = 0.76, case: str | None = None):
+    def __init__(self, rates="kwh96", uvb=None, X: float = 0.76, case: str | None = None, shielding=None):
         self.rates = RateSet.load(rates, case=case)
         self.uvb: UVB = parse_uvb(uvb)
-        self.X = float(X)
         self.y = species.helium_ratio(X)
+        self.X = float(X)
+        self.shielding: Shielding = parse_shielding(shielding, self.X)
 
     def describe(self) -> dict:
         """JSON-serialisable identification (for provenance)."""
-        return {"rates": self.rates.describe(), "uvb": self.uvb.describe(), "X": self.X}
+        return {"rates": self.rates.describe(), "uvb": self.uvb.describe(), "X": self.X,
+                "shielding": self.shielding.describe()}
+
+    def local_photo_rates(self, z, n_H, T, x: "Abundances | None" = None) -> PhotoRates:
+        """Photo rates in each cell: the background at z attenuated by the shielding model."""
+        return self.shielding.attenuate(self.photo_rates(z), n_H, T, x)
 
     def photo_rates(self, z) -> PhotoRates:
         """Optically thin photoionization/heating rates of the background at redshift z."""

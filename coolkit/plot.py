@@ -31,7 +31,7 @@ def save_figure(fig, path) -> None:
             os.remove(tmp)
 
 
-def plot_cooling_curve(curve, path, title: str = "") -> None:
+def plot_cooling_curve(curve, path, title: str = "", thin=None) -> None:
     """Lambda/n_H^2 vs T with the per-process breakdown, heating, and the ionization state.
 
     Parameters
@@ -40,6 +40,8 @@ def plot_cooling_curve(curve, path, title: str = "") -> None:
         A 1D curve (one n_H, varying T).
     path : str or Path
         PNG to write.
+    thin : CoolingCurve, optional
+        The optically thin curve of a shielded ``curve``, drawn dotted for comparison.
     """
     plt = _figure()
     cols = curve.columns()
@@ -52,6 +54,12 @@ def plot_cooling_curve(curve, path, title: str = "") -> None:
     ax.loglog(T, np.maximum(cols["cooling_over_nH2"], floor), "k", lw=2.5, label="total cooling")
     if np.any(cols["heating_over_nH2"] > 0):
         ax.loglog(T, np.maximum(cols["heating_over_nH2"], floor), color="firebrick", lw=2.5, label="total heating")
+    if thin is not None:
+        tc = thin.columns()
+        ax.loglog(T, np.maximum(tc["cooling_over_nH2"], floor), "k:", lw=2, label="total cooling, optically thin")
+        ax.loglog(T, np.maximum(tc["heating_over_nH2"], floor), ":", color="firebrick", lw=2,
+                  label="total heating, optically thin")
+        ax2.semilogx(T, tc["x_HI"], "k:", lw=1.5, label="HI, thin")
     top = np.nanmax(cols["cooling_over_nH2"])
     ax.set_ylim(top * 1e-4, top * 3)
     ax.set_ylabel(r"$\Lambda / n_{\rm H}^2$  [erg cm$^3$ s$^{-1}$]")

@@ -45,8 +45,8 @@ def chunks(recipe: Recipe) -> list[Chunk]:
 
 
 @functools.lru_cache(maxsize=8)
-def _network(rates: str, uvb: str, X: float, case: str | None) -> Network:
-    return Network(rates, uvb, X, case)
+def _network(rates: str, uvb: str, X: float, case: str | None, shielding: str = "none") -> Network:
+    return Network(rates, uvb, X, case, shielding)
 
 
 def evaluate_chunk(recipe: Recipe, chunk: Chunk) -> dict[str, np.ndarray]:
@@ -55,7 +55,7 @@ def evaluate_chunk(recipe: Recipe, chunk: Chunk) -> dict[str, np.ndarray]:
     nH = 10.0 ** recipe.log10_nH[chunk.i0:chunk.i1]
     z = float(recipe.z[chunk.iz])
     if recipe.kind == "equilibrium":
-        network = _network(recipe.rates, recipe.uvb, recipe.X, recipe.case)
+        network = _network(recipe.rates, recipe.uvb, recipe.X, recipe.case, recipe.shielding)
         columns = cooling_curve(T[None, :], nH[:, None], z, network=network).columns()
     else:
         columns = _tracks()(recipe.kind, nH, T, recipe.T0, recipe.rates, recipe.uvb, z, recipe.X, recipe.case)
@@ -103,8 +103,9 @@ def build_table(recipe: Recipe, command: str = "", progress: bool = True, worker
         else:
             results = _run_dask(recipe, todo, bar, workers, scheduler)
     data = _assemble(recipe, todo, results)
-    network = _network(recipe.rates, recipe.uvb, recipe.X, recipe.case)
+    network = _network(recipe.rates, recipe.uvb, recipe.X, recipe.case, recipe.shielding)
     attrs = {"kind": recipe.kind, "rates": network.rates.describe(), "uvb": network.uvb.describe(),
+             "shielding": network.shielding.describe(),
              "X": recipe.X, "recipe": recipe.text, "command": command, "coolkit_version": __version__}
     axes = {"log10_nH": recipe.log10_nH, "z": recipe.z, "log10_T": recipe.log10_T}
     return CoolingTable(axes, data, attrs)

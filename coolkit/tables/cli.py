@@ -87,7 +87,7 @@ def _info(tab: CoolingTable, path: str) -> dict:
                   f"coolkit table build recipe.toml -o {shlex.quote(path)}"
     return {
         "file": path, "kind": a["kind"], "schema": a.get("schema"), "coolkit_version": a["coolkit_version"],
-        "rates": a["rates"], "uvb": a["uvb"], "X": a["X"], "checksum": a["checksum"],
+        "rates": a["rates"], "uvb": a["uvb"], "shielding": tab.shielding, "X": a["X"], "checksum": a["checksum"],
         "shape": {"nH": tab.shape[0], "z": tab.shape[1], "T": tab.shape[2]},
         "T_range_K": [float(tab.T[0]), float(tab.T[-1])],
         "nH_range_cm-3": [float(tab.nH[0]), float(tab.nH[-1])],

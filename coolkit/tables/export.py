@@ -128,8 +128,14 @@ def export_grackle(table: CoolingTable, path) -> None:
       end the z grid where the background is off;
     * Grackle clamps out-of-range n_H and T to the table edges;
     * only the totals and mu are exported: no per-process terms, ion fractions
-      or f(T) (use the coolkit table or the CSV export for those).
+      or f(T) (use the coolkit table or the CSV export for those);
+    * self-shielded tables are refused: Grackle's tabulated mode treats its
+      table as optically thin and applies its own shielding options.
     """
+    if table.shielding.get("kind", "none") != "none":
+        raise ValueError(f"grackle export: this table is self-shielded ({table.shielding['kind']}); Grackle's "
+                         "tabulated mode assumes an optically thin table (use its own self_shielding_method), "
+                         "so coolkit refuses to export it")
     for axis in ("log10_nH", "log10_T"):
         nodes = table.axes[axis]
         if nodes.size > 1:

@@ -31,13 +31,39 @@ def _limits(ax, values):
         ax.set_ylim(top * _DYNAMIC_RANGE, top * 3.0)
 
 
+def _reference(table: CoolingTable):
+    """(label, curve(i_nH, i_z) -> cooling_over_nH2) to compare with, or None.
+
+    Non-equilibrium tables are compared with collisional ionization
+    equilibrium, self-shielded tables with the optically thin equilibrium of
+    the same recipe (both recomputed with coolkit from the stored recipe).
+    """
+    from ..cooling_function import cooling_curve
+    from .recipe import parse_recipe
+
+    shielded = table.shielding.get("kind", "none") != "none"
+    if table.kind == "equilibrium" and not shielded:
+        return None
+    r = parse_recipe(table.attrs["recipe"], where="stored recipe")
+    uvb, label = (r.uvb, "optically thin") if shielded else ("none", "collisional equilibrium")
+
+    def curve(i, k):
+        c = cooling_curve(table.T, table.nH[i], float(table.z[k]), rates=r.rates, uvb=uvb, X=r.X, case=r.case)
+        return c.columns()["cooling_over_nH2"]
+
+    return label, curve
+
+
 def plot_table(table: CoolingTable, path) -> None:
     """Write a three-panel PNG: Lambda/n_H^2 vs T for several n_H, for several z, and per process.
 
     Solid lines: total cooling; dashed: total heating. The breakdown is at the
-    table's middle density and lowest redshift.
+    table's middle density and lowest redshift. Non-equilibrium tables show
+    collisional equilibrium, and self-shielded tables the optically thin
+    curves, dotted, for comparison.
     """
     T, d = table.T, table.data
+    reference = _reference(table)
     iz0, inH_mid = 0, table.nH.size // 2
     fig, axes = plt.subplots(1, 3, figsize=(16, 5.2), constrained_layout=True)
     colors = plt.cm.viridis(np.linspace(0.0, 0.85, _MAX_CURVES))
@@ -49,7 +75,10 @@ def plot_table(table: CoolingTable, path) -> None:
         if table.has_uvb:
             ax.loglog(T, d["heating_over_nH2"][i, iz0], color=c, ls="--")
         shown.append(d["cooling_over_nH2"][i, iz0])
-    ax.set_title(f"density dependence at z = {table.z[iz0]:g}")
+        if reference is not None:
+            ax.loglog(T, reference[1](i, iz0), color=c, ls=":", lw=1.5)
+    ax.set_title(f"density dependence at z = {table.z[iz0]:g}" +
+                 (f" (dotted: {reference[0]})" if reference is not None else ""), fontsize=10)
     ax.legend(title=r"cm$^{-3}$" + (" (dashed: heating)" if table.has_uvb else ""), fontsize=8)
     _limits(ax, np.array(shown))
 
@@ -69,6 +98,8 @@ def plot_table(table: CoolingTable, path) -> None:
                        key=lambda n: -np.max(d[n][inH_mid, iz0]))[:_MAX_PROCESSES]
     proc_colors = plt.cm.tab10(np.arange(len(processes)))
     ax.loglog(T, d["cooling_over_nH2"][inH_mid, iz0], color="k", lw=2.5, label="total cooling")
+    if reference is not None:
+        ax.loglog(T, reference[1](inH_mid, iz0), color="k", ls=":", lw=2, label=f"total, {reference[0]}")
     for c, name in zip(proc_colors, processes):
         ax.loglog(T, d[name][inH_mid, iz0], color=c, ls="--" if name.startswith("heat_") else "-", lw=1.2,
                   label=name)
@@ -83,7 +114,8 @@ def plot_table(table: CoolingTable, path) -> None:
         ax.grid(True, which="major", alpha=0.3)
     rates, uvb = table.attrs["rates"], table.attrs["uvb"]
     fig.suptitle(f"coolkit {table.kind} table: rates {rates.get('name')} (case {rates.get('case')}), "
-                 f"UVB {uvb.get('kind')}, X = {table.X:g}", fontsize=12)
+                 f"UVB {uvb.get('kind')}, shielding {table.shielding.get('kind', 'none')}, X = {table.X:g}",
+                 fontsize=12)
     with atomic_path(path) as tmp:
         fig.savefig(tmp, format="png", dpi=110)
     plt.close(fig)

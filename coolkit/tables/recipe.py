@@ -33,7 +33,8 @@ from .schema import KINDS
 
 #: Default temperature grid: 10 K - 1e9 K at 0.025 dex (issue 3 asks for >= 300 points).
 DEFAULT_T_GRID = {"min": 10.0, "max": 1.0e9, "n": 321}
-_TABLE_KEYS = {"kind", "rates", "case", "uvb", "X", "T0"}
+_TABLE_KEYS = {"kind", "rates", "case", "uvb", "X", "T0", "shielding"}
+_SHIELDING = ("none", "rahmati13", "jeans")
 _NONEQ_KINDS = ("isochoric", "isobaric")
 
 
@@ -52,6 +53,7 @@ class Recipe:
     z: np.ndarray
     text: str
     preset: str | None = None
+    shielding: str = "none"
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -126,6 +128,11 @@ def parse_recipe(text: str, where: str = "recipe", preset: str | None = None) ->
     for key in ("rates", "uvb"):
         if not isinstance(table.get(key, ""), str):
             raise ValueError(f"{where}: table.{key} = {table[key]!r} must be a string")
+    shielding = table.get("shielding", "none")
+    if shielding not in _SHIELDING:
+        raise ValueError(f"{where}: table.shielding = {shielding!r}; accepted: {', '.join(_SHIELDING)}")
+    if shielding != "none" and kind in _NONEQ_KINDS:
+        raise ValueError(f"{where}: table.shielding = {shielding!r} is only supported for kind = equilibrium")
     log10_T = _log_grid(where, "grid.T", grid.get("T", DEFAULT_T_GRID))
     if "nH" not in grid:
         raise ValueError(f"{where}: grid.nH is required, e.g. nH = {{ min = 1e-6, max = 1e2, n = 9 }}")
@@ -135,7 +142,7 @@ def parse_recipe(text: str, where: str = "recipe", preset: str | None = None) ->
         raise ValueError(f"{where}: grid.T max = {10.0 ** log10_T[-1]:g} K exceeds table.T0 = {T0:g} K "
                          "(a cooling track only reaches temperatures below its start)")
     return Recipe(kind, table.get("rates", "kwh96"), case, table.get("uvb", "none"), X, T0,
-                  log10_T, log10_nH, z, text, preset)
+                  log10_T, log10_nH, z, text, preset, shielding)
 
 
 def _number(where, key, value, lo=-math.inf, hi=math.inf, lo_open=False) -> float:

@@ -91,6 +91,11 @@ class CoolingTable:
         return self.attrs["uvb"].get("kind", "none") != "none"
 
     @property
+    def shielding(self) -> dict:
+        """The self-shielding model the table was made with (``{"kind": "none"}`` if optically thin)."""
+        return self.attrs.get("shielding", {"kind": "none"})
+
+    @property
     def checksum(self) -> str:
         """sha256 of the arrays (see :func:`coolkit.tables.schema.checksum`)."""
         return schema.checksum(self.axes, self.data)
@@ -196,7 +201,8 @@ class CoolingTable:
         try:
             with h5py.File(path, "r") as f:
                 axes, data, attrs = _read(f, path)
-        except (OSError, KeyError, TypeError, json.JSONDecodeError, UnicodeDecodeError) as exc:
+        except (OSError, KeyError, TypeError, RuntimeError, json.JSONDecodeError, UnicodeDecodeError) as exc:
+            # h5py raises RuntimeError for some corrupted metadata (e.g. a flipped bit in an attribute)
             raise ValueError(f"{path}: not a readable coolkit cooling table ({type(exc).__name__}: {exc})") from None
         _validate(axes, data, attrs, where=str(path))
         expected, found = attrs["checksum"], schema.checksum(axes, data)
@@ -223,6 +229,7 @@ def _write(f: h5py.File, table: CoolingTable) -> None:
     f.attrs["coolkit_version"] = a.get("coolkit_version", __version__)
     f.attrs["rates"] = json.dumps(a["rates"], sort_keys=True)
     f.attrs["uvb"] = json.dumps(a["uvb"], sort_keys=True)
+    f.attrs["shielding"] = json.dumps(a.get("shielding", {"kind": "none"}), sort_keys=True)
     f.attrs["X"] = float(a["X"])
     f.attrs["recipe"] = a["recipe"]
     f.attrs["command"] = a["command"]
@@ -254,6 +261,7 @@ def _read(f: h5py.File, path: Path):
     data = {name: ds[()] for name, ds in f["data"].items() if isinstance(ds, h5py.Dataset)}
     attrs = {k: f.attrs[k] for k in schema.REQUIRED_ATTRS}
     attrs["rates"], attrs["uvb"] = json.loads(attrs["rates"]), json.loads(attrs["uvb"])
+    attrs["shielding"] = json.loads(f.attrs.get("shielding", '{"kind": "none"}'))
     attrs["X"] = float(attrs["X"])
     return axes, data, attrs
 
