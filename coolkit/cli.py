@@ -77,8 +77,19 @@ class _MainGroup(_Group):
         return super().get_command(ctx, name)
 
 
+def _print_include_dir(ctx, _param, value):
+    if not value or ctx.resilient_parsing:
+        return
+    from .c import include_dir
+
+    click.echo(include_dir())
+    ctx.exit()
+
+
 @click.group(cls=_MainGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="coolkit")
+@click.option("--include-dir", is_flag=True, expose_value=False, is_eager=True, callback=_print_include_dir,
+              help="Print the folder of the C table reader (coolkit_table.h, coolkit_table.c) and exit.")
 def main():
     """coolkit: heating, cooling and ionization of primordial (H, He) gas.
 

@@ -1,0 +1,32 @@
+"""The C99 reader for coolkit cooling tables (HDF5), shipped with the package.
+
+Files in :func:`include_dir`:
+
+``coolkit_table.h``, ``coolkit_table.c``
+    The library: open and verify a table (schema, layout, sha256 checksum),
+    interpolated net cooling, cooling, heating, n_e/n_H and mu (the rules
+    of :meth:`coolkit.tables.CoolingTable.interpolate`), and the exact
+    energy update of Townsend (2009, ApJS 181, 391) as in
+    ``coolkit.Cooling(mode="table").solve``; error codes for every failure.
+``example_hydro_loop.c``
+    A short isochoric cooling loop over a few cells printing T(t).
+``Makefile``
+    Out-of-tree build: ``make -f "$(coolkit --include-dir)/Makefile"``.
+
+Compile line (Debian/Ubuntu, ``apt-get install libhdf5-dev``)::
+
+    D=$(coolkit --include-dir)
+    cc -std=c99 -O2 -I"$D" $(pkg-config --cflags hdf5) my_code.c "$D"/coolkit_table.c \\
+       $(pkg-config --libs hdf5) -lm
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["include_dir"]
+
+
+def include_dir() -> str:
+    """Absolute path of the folder holding ``coolkit_table.h`` (and the ``.c`` sources)."""
+    return str(Path(__file__).resolve().parent)
