@@ -7,12 +7,16 @@ primordial_chemistry = 1). Each cell is advanced by dt = f t_cool (its own
 isochoric cooling time) for f = 0.1 and 10.
 
 Reported per method: time per cell, and the maximum relative T error on a
-subsample against a reference: coolkit (fast, and CVODE at matched
-accuracy) against a tight CVODE run (rtol 1e-10); Grackle against its own
-solution with dt split into 200 calls (Grackle's exact rates differ from
-coolkit's tabulation at the 1e-3 level, so its own converged solution is
-the fair reference). Plus scaling of the fast solver from 1e3 to 1e6
-cells and its peak memory per cell (tracemalloc).
+subsample against a reference: coolkit (fast, every Rosenbrock method, and
+CVODE at matched accuracy) against a tight CVODE run (rtol 1e-10); Grackle
+against its own solution with dt split into 200 calls (Grackle's exact
+rates differ from coolkit's tabulation at the 1e-3 level, so its own
+converged solution is the fair reference). The issue's yardstick (every
+cell gets dt = 0.1 x median t_cool, Grackle's one-dt-per-call form) is
+reported for both codes against their own 200-substep solutions and, for
+coolkit, also against tight CVODE. Plus scaling of the fast solver from
+1e3 to 1e6 cells, its peak memory per cell (tracemalloc), and the numba
+compile time (cold cache in a fresh process, then warm ``cache=True``).
 
 Run: ``python benchmarks/bench_solvers.py [--cells 100000] [--sub 100]``.
 """
@@ -20,6 +24,10 @@ Run: ``python benchmarks/bench_solvers.py [--cells 100000] [--sub 100]``.
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
+import sys
+import tempfile
 import time
 import tracemalloc
 
@@ -71,13 +79,16 @@ def grackle_setup():
 
 def grackle_advance(chem, T, nH, x, dt, calls=1):
     """Grackle solve_chemistry on all cells with one dt (Grackle takes one dt per call), in
-    ``calls`` equal calls; returns T [K]."""
+    ``calls`` equal calls; returns T [K] and the seconds spent in solve_chemistry alone
+    (the FluidContainer set-up is not timed)."""
     n = T.size
     fc = grackle_fc(chem, T, nH, x)
+    t0 = time.perf_counter()
     for _ in range(calls):
         fc.solve_chemistry(dt / calls)
+    el = time.perf_counter() - t0
     fc.calculate_temperature()
-    return np.array(fc["temperature"][:n])
+    return np.array(fc["temperature"][:n]), el
 
 
 def grackle_fc(chem, T, nH, x):
@@ -100,6 +111,30 @@ def grackle_fc(chem, T, nH, x):
     return fc
 
 
+def compile_times():
+    """Seconds for the first advance in a fresh process: empty numba cache, then warm cache."""
+    code = ("import time; t0 = time.perf_counter(); from coolkit.network import Network; "
+            "from coolkit.solvers import FastSolver; s = FastSolver(Network('abel97')); t1 = time.perf_counter(); "
+            "s.advance(1e13, 1.0, {'HII': 1.0, 'HeII': 0.0, 'HeIII': s.network.y}, T=1e6); "
+            "print(time.perf_counter() - t1)")
+    out = []
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        for _ in range(2):
+            r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+            out.append(float(r.stdout.split()[-1]))
+    return out
+
+
+def fast_substeps(solver, T, nH, xs, dt, calls):
+    """The fast solver with dt split into ``calls`` equal calls (its own converged solution)."""
+    x = dict(xs)
+    for _ in range(calls):
+        r = solver.advance(dt / calls, nH, x, T=T)
+        T, x = r.T, {k: getattr(r.x, k) for k in ("HII", "HeII", "HeIII")}
+    return T
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cells", type=int, default=100_000)
@@ -110,52 +145,67 @@ def main():
     T, nH, x, tc = cells(args.cells)
     sub = np.arange(args.sub)
     xs = {k: getattr(x, k) for k in ("HII", "HeII", "HeIII")}
+    xsub = {k: v[sub] for k, v in xs.items()}
     chem = grackle_setup()
-    rows = []
+    for method in ("ros2", "rodas3", "rodas4"):  # compile outside the timings
+        FastSolver(net, method=method).advance(tc[:2], nH[:2], {k: v[:2] for k, v in xs.items()}, T=T[:2])
     for f in (0.1, 10.0):
+        rows = []
         dt = f * tc
+        ref_T = cvode.advance(net, dt[sub], nH[sub], xsub, T=T[sub], rtol=1e-10, atol=1e-16)["T"]
         for rtol in (1e-3, 3e-5):
-            solver = FastSolver(net, rtol=rtol)
-            n_fast = args.cells if f < 1 else min(args.cells, 10_000)
-            r, el = timed(solver.advance, dt[:n_fast], nH[:n_fast], {k: v[:n_fast] for k, v in xs.items()},
-                          T=T[:n_fast])
-            rows.append((f, f"fast rtol={rtol:g}", el / n_fast * 1e6, r.T[sub]))
-        for rtol in (1e-4, 1e-10):
-            out, el = timed(cvode.advance, net, dt[sub], nH[sub], {k: v[sub] for k, v in xs.items()}, T=T[sub],
-                            rtol=rtol, atol=1e-12 if rtol > 1e-6 else 1e-16)
-            rows.append((f, f"cvode rtol={rtol:g}", el / sub.size * 1e6, out["T"]))
+            for method in ("ros2", "rodas3", "rodas4"):
+                solver = FastSolver(net, rtol=rtol, method=method)
+                # long steps with the slow low-order method: fewer cells (time per cell is what counts)
+                n_fast = args.cells if f < 1 else min(args.cells, 10_000)
+                if method == "ros2" and rtol < 1e-4:
+                    n_fast = min(n_fast, 10_000 if f < 1 else 1000)
+                r, el = timed(solver.advance, dt[:n_fast], nH[:n_fast], {k: v[:n_fast] for k, v in xs.items()},
+                              T=T[:n_fast])
+                rs = solver.advance(dt[sub], nH[sub], xsub, T=T[sub])
+                steps = (r.steps + r.rejected).mean()
+                rows.append((f"fast {method} rtol={rtol:g}", el / n_fast * 1e6, np.max(np.abs(rs.T / ref_T - 1)),
+                             f"{steps:.1f} attempts/cell"))
+        out, el = timed(cvode.advance, net, dt[sub], nH[sub], xsub, T=T[sub], rtol=1e-4, atol=1e-12)
+        rows.append(("cvode rtol=1e-4 (matched accuracy)", el / sub.size * 1e6, np.max(np.abs(out["T"] / ref_T - 1)),
+                     ""))
         # Grackle takes one dt per call: all cells get dt = f median(t_cool) (the issue's goal is
         # stated for this dt); coolkit is timed on the same dt for a like-for-like ratio.
         dt_med = f * np.median(tc)
-        _, el = timed(grackle_advance, chem, T, nH, x, dt_med)
-        T_g1 = grackle_advance(chem, T[sub], nH[sub], type(x)(*(v[sub] for v in x)), dt_med)
-        T_g200 = grackle_advance(chem, T[sub], nH[sub], type(x)(*(v[sub] for v in x)), dt_med, GRACKLE_SUBSTEPS)
-        rows.append((f, "grackle (dt = f median t_cool)", el / args.cells * 1e6,
-                     np.max(np.abs(T_g1 / T_g200 - 1))))
-        solver = FastSolver(net, rtol=1e-3)
-        rm, el = timed(solver.advance, np.full(args.cells, dt_med), nH, xs, T=T)
-        ref = cvode.advance(net, np.full(sub.size, dt_med), nH[sub], {k: v[sub] for k, v in xs.items()},
-                            T=T[sub], rtol=1e-10, atol=1e-16)["T"]
-        rows.append((f, "fast rtol=1e-3 (dt = f median t_cool)", el / args.cells * 1e6,
-                     np.max(np.abs(rm.T[sub] / ref - 1))))
-        ref_T = [r[3] for r in rows if r[0] == f and r[1] == "cvode rtol=1e-10"][0]
+        _, el_g = grackle_advance(chem, T, nH, x, dt_med)
+        xsub_ab = type(x)(*(v[sub] for v in x))
+        T_g1 = grackle_advance(chem, T[sub], nH[sub], xsub_ab, dt_med)[0]
+        T_g200 = grackle_advance(chem, T[sub], nH[sub], xsub_ab, dt_med, GRACKLE_SUBSTEPS)[0]
+        rows.append(("grackle, dt = f median t_cool [own 200 substeps]", el_g / args.cells * 1e6,
+                     np.max(np.abs(T_g1 / T_g200 - 1)), ""))
+        ref_med = cvode.advance(net, np.full(sub.size, dt_med), nH[sub], xsub, T=T[sub], rtol=1e-10,
+                                atol=1e-16)["T"]
+        for rtol in (1e-3, 3e-5):
+            solver = FastSolver(net, rtol=rtol)
+            rm, el = timed(solver.advance, np.full(args.cells, dt_med), nH, xs, T=T)
+            own = fast_substeps(solver, T[sub], nH[sub], xsub, dt_med, GRACKLE_SUBSTEPS)
+            rows.append((f"fast rodas4 rtol={rtol:g}, dt = f median t_cool [own 200 substeps]",
+                         el / args.cells * 1e6, np.max(np.abs(rm.T[sub] / own - 1)),
+                         f"vs CVODE {np.max(np.abs(rm.T[sub] / ref_med - 1)):.2e}; "
+                         f"{el_g / el:.2f}x Grackle's speed"))
         print(f"\n## dt = {f:g} t_cool ({args.cells} cells; CVODE and errors on {sub.size})")
-        print(f"{'method':42s} {'us/cell':>10s} {'max |dT/T|':>12s}")
-        for rf, name, us, val in rows:
-            if rf != f:
-                continue
-            err = val if np.isscalar(val) else np.max(np.abs(val / ref_T - 1))
-            print(f"{name:42s} {us:10.2f} {err:12.2e}")
-    print("\n## scaling of the fast solver (rtol 1e-3, dt = 0.1 t_cool)")
-    solver = FastSolver(net, rtol=1e-3)
-    for n in (int(v) for v in args.scaling.split(",")):
-        Tn, nHn, xn, tcn = cells(n, seed=1)
-        xsn = {k: getattr(xn, k) for k in ("HII", "HeII", "HeIII")}
-        tracemalloc.start()
-        _, el = timed(solver.advance, 0.1 * tcn, nHn, xsn, T=Tn)
-        peak = tracemalloc.get_traced_memory()[1]
-        tracemalloc.stop()
-        print(f"{n:>8d} cells: {el / n * 1e6:8.2f} us/cell, peak memory {peak / n:8.0f} B/cell")
+        print(f"{'method':62s} {'us/cell':>10s} {'max |dT/T|':>11s}  notes")
+        for name, us, err, note in rows:
+            print(f"{name:62s} {us:10.2f} {err:11.2e}  {note}")
+    print("\n## scaling of the fast solver (default method, rtol 1e-3 and 3e-5, dt = 0.1 t_cool)")
+    for rtol in (1e-3, 3e-5):
+        solver = FastSolver(net, rtol=rtol)
+        for n in (int(v) for v in args.scaling.split(",")):
+            Tn, nHn, xn, tcn = cells(n, seed=1)
+            xsn = {k: getattr(xn, k) for k in ("HII", "HeII", "HeIII")}
+            _, el = timed(solver.advance, 0.1 * tcn, nHn, xsn, T=Tn)
+            tracemalloc.start()  # a separate run: tracing slows the kernel's allocations
+            solver.advance(0.1 * tcn, nHn, xsn, T=Tn)
+            peak = tracemalloc.get_traced_memory()[1]
+            tracemalloc.stop()
+            print(f"rtol {rtol:g} {n:>8d} cells: {el / n * 1e6:8.2f} us/cell, peak memory {peak / n:6.0f} B/cell")
+    cold, warm = compile_times()
+    print(f"\n## numba compile: first advance {cold:.1f} s with an empty cache, {warm:.2f} s with cache=True")
 
 
 if __name__ == "__main__":

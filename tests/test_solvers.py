@@ -45,7 +45,7 @@ def test_rhs_matches_network(mode):
     T, nH, x = _random_cells(50, 1, net)
     cells = prepare(net, 1.0, nH, x, T=T, mode=mode)
     d = derive(cells.s0, np.zeros(50), cells.params, net.y, mode)
-    f = rhs(cells.s0, np.zeros(50), cells.params, grouped_coefficients(net, d.T), net.y, mode, d=d)
+    f = rhs(cells.s0, np.zeros(50), cells.params, grouped_coefficients(net, d.T), net.y, mode)
     ab = Abundances.from_ionized(x["HII"], x["HeII"], x["HeIII"], net.y)
     k = net.coefficients(T)
     photo = net.photo_rates(0.0)
@@ -69,11 +69,11 @@ def test_jacobian_matches_finite_differences(mode, s):
 
     def f_of(state, tt=t):
         d = derive(state, tt, cells.params, net.y, mode)
-        return rhs(state, tt, cells.params, table(d.T)[0], net.y, mode, d=d)
+        return rhs(state, tt, cells.params, table(d.T)[0], net.y, mode)
 
     d = derive(cells.s0, t, cells.params, net.y, mode)
     k, dk = table(d.T)
-    _, J, f_t = rhs(cells.s0, t, cells.params, k, net.y, mode, dk=dk, d=d)
+    _, J, f_t = rhs(cells.s0, t, cells.params, k, net.y, mode, dk=dk)
     for j in range(4):
         step = 1e-7 * max(1e-3, 1.0) if j < 3 else 1e-7 * cells.s0[3]
         plus, minus = cells.s0.copy(), cells.s0.copy()
@@ -86,16 +86,20 @@ def test_jacobian_matches_finite_differences(mode, s):
     assert np.max(np.abs(fd_t - f_t) / (np.abs(f_t) + np.abs(J).max(axis=1) * 1e-3 + 1e-300)) < 1e-5
 
 
-def test_table_matches_exact_rates_and_numpy_path():
+def test_table_matches_exact_rates_and_its_derivative():
     table = RateTable(NET)
     T = np.logspace(4, 9, 20001)[1:-1]
     k, dk = table(T)
     exact = grouped_coefficients(NET, T)
     live = exact > 1e-40
     assert np.max(np.abs(k[live] / exact[live] - 1)) < 1e-6
-    k2, dk2 = table.lookup_numpy(T)
-    np.testing.assert_allclose(k, k2, rtol=1e-12)
-    np.testing.assert_allclose(dk, dk2, rtol=1e-10, atol=1e-300)
+    # dk/dT is the derivative of the interpolant itself (central differences of the table)
+    eps = 1e-6
+    kp, _ = table(T * (1 + eps))
+    km, _ = table(T * (1 - eps))
+    fd = (kp - km) / (2 * eps * T)
+    scale = np.max(np.abs(dk), axis=1, keepdims=True)  # per group
+    assert np.all(np.abs(dk - fd) <= 1e-4 * np.abs(fd) + 1e-6 * scale)
 
 
 @pytest.mark.parametrize("network", [NET, NET_UVB], ids=["cie", "uvb"])
@@ -214,3 +218,90 @@ def test_bad_input_names_argument(kwargs, match):
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         SOLVER.advance(**args)
+
+
+# -- the Rosenbrock methods themselves ------------------------------------------------------------
+
+def _rosenbrock_step(tab, f, jac, f_t, t, y, h):
+    """One step of ``tab`` in the form of coolkit.solvers.rosenbrock (plain numpy, any dimension)."""
+    n_st = tab.M.size
+    J = np.atleast_2d(jac(t, y))
+    M = np.eye(y.size) - tab.gamma * h * J
+    K = np.zeros((n_st, y.size))
+    fs = f(t, y)
+    for i in range(n_st):
+        if i > 0 and tab.new_f[i]:
+            fs = f(t + tab.alpha[i] * h, y + tab.A[i, :i] @ K[:i])
+        rhs_i = fs + tab.gamma_i[i] * h * f_t(t, y) + (tab.C[i, :i] / h) @ K[:i]
+        K[i] = np.linalg.solve(M, tab.gamma * h * rhs_i)
+    return y + tab.M @ K, tab.E @ K
+
+
+@pytest.mark.parametrize("name, order", [("ros2", 2), ("rodas3", 3), ("rodas4", 4)])
+def test_method_orders_and_embedded_estimate(name, order):
+    """Observed convergence order on a non-autonomous nonlinear problem (exact Jacobian and f_t):
+    global error ~ h^order; the error estimate ~ h^(order_err) per step (Hairer & Wanner IV.7)."""
+    from coolkit.solvers.rosenbrock import METHODS
+
+    tab = METHODS[name]
+    f = lambda t, y: np.array([-y[0] ** 2 + np.cos(t), -3.0 * y[1] + y[0]])  # noqa: E731
+    jac = lambda t, y: np.array([[-2.0 * y[0], 0.0], [1.0, -3.0]])  # noqa: E731
+    f_t = lambda t, y: np.array([-np.sin(t), 0.0])  # noqa: E731
+
+    def solve(n):
+        y, h = np.array([1.0, 0.5]), 1.0 / n
+        for i in range(n):
+            y, _ = _rosenbrock_step(tab, f, jac, f_t, i * h, y, h)
+        return y
+
+    ref = solve(2048)
+    e1, e2 = (np.max(np.abs(solve(n) - ref)) for n in (16, 32))
+    assert np.log2(e1 / e2) == pytest.approx(order, abs=0.35)
+    est = [np.max(np.abs(_rosenbrock_step(tab, f, jac, f_t, 0.0, np.array([1.0, 0.5]), h)[1])) for h in (0.02, 0.01)]
+    assert np.log2(est[0] / est[1]) == pytest.approx(tab.order_err, abs=0.35)
+
+
+@pytest.mark.parametrize("name", ["ros2", "rodas3", "rodas4"])
+def test_methods_are_l_stable(name):
+    """Stability function R(z) of y' = lambda y: |R| <= 1 on the negative axis and R(-inf) = 0."""
+    from coolkit.solvers.rosenbrock import METHODS
+
+    tab = METHODS[name]
+    for z in (-1e-2, -1.0, -10.0, -1e3):
+        R = _rosenbrock_step(tab, lambda t, y: z * y, lambda t, y: np.array([[z]]), lambda t, y: 0 * y,
+                             0.0, np.array([1.0]), 1.0)[0][0]
+        assert abs(R) <= 1.0
+    R_inf = _rosenbrock_step(tab, lambda t, y: -1e12 * y, lambda t, y: np.array([[-1e12]]), lambda t, y: 0 * y,
+                             0.0, np.array([1.0]), 1.0)[0][0]
+    assert abs(R_inf) < 1e-9
+
+
+@pytest.mark.parametrize("method", ["ros2", "rodas3", "rodas4"])
+def test_every_method_matches_cvode(method):
+    from coolkit.solvers import cvode
+
+    net = Network("abel97")
+    T, nH, x = _random_cells(4, 11, net)
+    dt = 3e13 / nH  # through part of the cooling of each cell
+    ref = cvode.advance(net, dt, nH, x, T=T, rtol=1e-10, atol=1e-16)
+    r = FastSolver(net, rtol=1e-6, method=method).advance(dt, nH, x, T=T)
+    np.testing.assert_allclose(r.T, ref["T"], rtol=3e-5)
+    for k in ("HII", "HeII", "HeIII"):
+        np.testing.assert_allclose(getattr(r.x, k), getattr(ref["x"], k), rtol=3e-4, atol=1e-10)
+
+
+def test_cells_are_independent_bitwise():
+    """A cell's result does not depend on the other cells in the call or their order."""
+    T, nH, x = _random_cells(40, 12)
+    dt = 1e15 / nH
+    allc = LOOSE.advance(dt, nH, x, T=T)
+    perm = np.random.default_rng(0).permutation(40)[:15]
+    part = LOOSE.advance(dt[perm], nH[perm], {k: v[perm] for k, v in x.items()}, T=T[perm])
+    np.testing.assert_array_equal(part.T, allc.T[perm])
+    for k in ("HI", "HII", "HeI", "HeII", "HeIII", "e"):
+        np.testing.assert_array_equal(getattr(part.x, k), getattr(allc.x, k)[perm])
+
+
+def test_bad_method():
+    with pytest.raises(ValueError, match="method='rk4'"):
+        FastSolver(NET, method="rk4")

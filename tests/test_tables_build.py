@@ -78,16 +78,6 @@ def test_noneq_presets(name):
         assert CoolingTable.load(path).checksum == tab.checksum
 
 
-def test_noneq_without_solver_is_a_clear_error():
-    try:
-        import coolkit.solvers.tracks  # noqa: F401
-    except ImportError:
-        with pytest.raises(ValueError, match="need coolkit.solvers.tracks.cooling_tracks"):
-            build_table(load_recipe(preset="noneq-isochoric"), progress=False)
-    else:
-        pytest.skip("the track solver exists")
-
-
 @pytest.mark.parametrize("edit, message", [
     (("uvb = \"kwh96\"", "uvb = 3"), "table.uvb = 3 must be a string"),
     (("X = 0.76", "X = 1.5"), r"table.X = 1.5 must be a finite number in \(0, 1\]"),

@@ -1,13 +1,15 @@
 """Non-equilibrium solvers: the fast batched implicit solver and reference integrators.
 
 * :class:`FastSolver` / :func:`advance` (:mod:`coolkit.solvers.fast`): advance
-  many cells by dt at once (Rosenbrock ROS2, per-cell adaptive steps).
+  many cells by dt at once (compiled per-cell Rosenbrock integrator,
+  :mod:`coolkit.solvers.rosenbrock`: RODAS4 by default, adaptive steps).
 * :mod:`coolkit.solvers.cvode`: SUNDIALS CVODE (BDF) per cell, exact rates.
 * :mod:`coolkit.solvers.cantera_net`: a Cantera reactor network built from
   the same rate-set file (fixed temperature).
 * :func:`cooling_tracks` (:mod:`coolkit.solvers.tracks`): non-equilibrium
   isochoric/isobaric cooling tracks for tables.
-* :mod:`coolkit.solvers.odes`: the equations and their analytic Jacobian.
+* :mod:`coolkit.solvers.odes`: the equations and their analytic Jacobian
+  (compiled; the same code for every integrator).
 """
 
 from .fast import AdvanceResult, ConvergenceError, FastSolver, advance

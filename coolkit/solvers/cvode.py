@@ -59,7 +59,7 @@ class _Cell:
         d = derive(s2, tt, self.p, self.y, self.mode)
         T = np.maximum(d.T, self.T_floor)
         k = grouped_coefficients(self.network, T)
-        f = rhs(s2, tt, self.p, k, self.y, self.mode, d=d)[:, 0]
+        f = rhs(s2, tt, self.p, k, self.y, self.mode)[:, 0]
         if self.mode != ISOTHERMAL and d.T[0] <= self.T_floor:
             f[3] = max(f[3], 0.0)
         sdot[:] = f

@@ -1,38 +1,22 @@
-"""Fast batched implicit solver: advance many cells by dt at once.
+"""Fast implicit solver: advance many cells by dt at once.
 
 Method
 ------
 Each cell integrates the network of :mod:`coolkit.solvers.odes` (three
 ion abundances and the thermal energy; HI, HeI and electrons follow from
-exact conservation) with the two-stage, second-order, L-stable Rosenbrock
-method ROS2 of Verwer, Spee, Blom & Hundsdorfer (1999, SIAM J. Sci.
-Comput. 20, 1456, eq. 2.3), gamma = 1 + 1/sqrt(2)::
+exact conservation) with an embedded, L-stable Rosenbrock method and its
+own adaptive step (:mod:`coolkit.solvers.rosenbrock`; default the
+fourth-order, stiffly accurate RODAS of Hairer & Wanner 1996, Solving
+Ordinary Differential Equations II, sect. VI.4), using the analytic
+Jacobian of the tabulated rates (:class:`coolkit.solvers.table.RateTable`).
+The integrator is compiled with numba (``cache=True``) and loops over the
+cells; there is no Python loop over cells or steps. Error control,
+positivity and exact conservation are described in
+:mod:`coolkit.solvers.rosenbrock`. A cell that exceeds ``max_steps`` or
+whose step falls below ``1e-14 t`` is *failed*: it keeps its input state
+and is reported (:class:`ConvergenceError`, or ``result.failed``).
 
-    (I - gamma h J) k1 = f(t, s) + gamma h f_t
-    (I - gamma h J) k2 = f(t + h, s + h k1) - 2 k1 - gamma h f_t
-    s_new = s + (3/2) h k1 + (1/2) h k2
-
-(the ``f_t`` terms are the non-autonomous form, Hairer & Wanner 1996,
-Solving ODEs II, sect. IV.7, eq. 7.4', non-zero only for a prescribed
-compression). ``J`` is the analytic Jacobian of the tabulated rates
-(:class:`coolkit.solvers.table.RateTable`), one LU factorisation per step
-and no Newton iteration. The embedded first-order solution ``s + h k1``
-gives the local error estimate ``(h/2)(k1 + k2)``; the step is accepted when
-``max_i |err_i| / (atol + rtol |x_i|) <= 1`` over all five species (the
-derived HI and HeI included, so minority species are controlled relative to
-their own abundance) and ``|err_w| / (rtol w) <= 1``; the next step is
-``h * clip(0.9 err^(-1/2), 0.2, 5)`` (Hairer & Wanner 1996, sect. IV.8,
-eq. 8.21; growth capped at 1 right after a rejection). A step that would
-make any species negative by more than ``atol`` (or T <= 0, or anything
-non-finite) is rejected and retried with h/4; tiny negative round-off is
-then projected onto the physical simplex, which keeps H, He and charge
-conservation exact (the conserved totals are never integrated).
-
-Every cell has its own step size and finishes independently; each pass of
-the loop advances all unfinished cells by one (attempted) step with numpy
-array operations over that active set. A cell that exceeds ``max_steps``
-or whose step falls below ``1e-14 t`` is *failed*: it keeps its input
-state and is reported (:class:`ConvergenceError`, or ``result.failed``).
+Performance and choices are measured in ``benchmarks/bench_solvers.py``.
 """
 
 from __future__ import annotations
@@ -43,20 +27,10 @@ import numpy as np
 
 from ..network import Abundances, Network
 from .inputs import Cells, check, prepare, specific_energy_per_w
-from .linalg import lu_factor, lu_solve
-from .odes import ISOCHORIC, ISOTHERMAL, CellParams, derive, rhs
+from .odes import ISOCHORIC, ISOTHERMAL, MODE_CODE, derive, pack_params
+from .rosenbrock import DEFAULT_METHOD, METHODS, integrate
 from .table import RateTable
 
-#: ROS2 parameter gamma = 1 + 1/sqrt(2) (Verwer et al. 1999, L-stable choice).
-GAMMA = 1.0 + 1.0 / np.sqrt(2.0)
-#: Step-size controller (Hairer & Wanner 1996, IV.8): safety factor, limits
-#: on the step ratio, and the shrink factor after an infeasible step.
-SAFETY, FAC_MIN, FAC_MAX, FAC_INFEASIBLE = 0.9, 0.2, 5.0, 0.25
-#: Error-estimate order q = 1 (embedded Euler): exponent -1/(q + 1).
-ERR_EXPONENT = -0.5
-#: A step shorter than this fraction of the time already advanced is taken
-#: as a failure to progress (~100 units of round-off in t).
-MIN_STEP_FRACTION = 1.0e-14
 #: Defaults: relative tolerance (T and abundances), absolute tolerance on
 #: abundances (relative to n_H), temperature floor [K] (the lowest
 #: temperature where the rate sets are trusted, coolkit.equilibrium).
@@ -119,6 +93,8 @@ class FastSolver:
         Maximum sub-steps (accepted + rejected) per cell and call.
     table : RateTable, optional
         Tabulated rates (default: built from ``network``).
+    method : {"rodas4", "rodas3", "ros2"}
+        Rosenbrock method (:data:`coolkit.solvers.rosenbrock.METHODS`).
 
     Examples
     --------
@@ -132,13 +108,22 @@ class FastSolver:
     """
 
     def __init__(self, network: Network, rtol: float = RTOL, atol: float = ATOL, T_floor: float = T_FLOOR,
-                 max_steps: int = 100000, table: RateTable | None = None):
+                 max_steps: int = 100000, table: RateTable | None = None, *, method: str = DEFAULT_METHOD):
         self.network = network
         self.rtol = float(check("rtol", rtol, 0.0, 0.1, lo_open=True))
         self.atol = float(check("atol", atol, 0.0, 1.0, lo_open=True))
         self.table = RateTable(network) if table is None else table
         self.T_floor = float(check("T_floor", T_floor, self.table.T_min, self.table.T_max))
         self.max_steps = int(check("max_steps", max_steps, 1.0))
+        if method not in METHODS:
+            raise ValueError(f"method={method!r} is invalid; accepted: {', '.join(METHODS)}")
+        self.method = method
+        self._tableau = METHODS[method]
+        # First trial step h0 = 1 / (r rtol^(1 - 1/q)), r = max |f_i| / tol_i: for a solution varying
+        # on a time scale tau, r ~ 1 / (tau rtol), and the local error ~ (h / tau)^q of the error
+        # estimate (order q - 1) is one tolerance unit at h = tau rtol^(1/q) = h0. The controller
+        # corrects it after one trial.
+        self._h0_exponent = 1.0 - 1.0 / self._tableau.order_err
 
     def advance(self, dt, n_H, x, T=None, u=None, z: float = 0.0, mode: str = ISOCHORIC, dlnrho_dt=None,
                 heating=None, photo=None, raise_on_failure: bool = True) -> AdvanceResult:
@@ -194,123 +179,17 @@ class FastSolver:
     # -- integration ---------------------------------------------------------------------------
 
     def _integrate(self, cells: Cells, mode: str):
-        y = self.network.y
-        s = cells.s0.copy()
-        n = s.shape[1]
-        t = np.zeros(n)
+        s = np.ascontiguousarray(cells.s0.T)  # (n, 4), one row per cell, integrated in place
+        n = s.shape[0]
         steps = np.zeros(n, dtype=np.int64)
         rejected = np.zeros(n, dtype=np.int64)
-        failed = np.zeros(n, dtype=bool)
-        grow = np.full(n, FAC_MAX)
-        active = np.flatnonzero(cells.dt > 0)
-        h = self._initial_step(s[:, active], cells.params.take(active), cells.dt[active], mode)
-        h_all = np.zeros(n)
-        h_all[active] = h
-        while active.size:
-            p = cells.params.take(active)
-            s_a, t_a, dt_a = s[:, active], t[active], cells.dt[active]
-            h = np.minimum(h_all[active], dt_a - t_a)
-            s_new, err, feasible = self._step(s_a, t_a, h, p, mode, y)
-            accept = feasible & (err <= 1.0)
-            ok = active[accept]
-            s[:, ok] = s_new[:, accept]
-            last = accept & (h >= dt_a - t_a)
-            t[ok] = np.where(last[accept], dt_a[accept], t_a[accept] + h[accept])
-            steps[ok] += 1
-            rejected[active[~accept]] += 1
-            with np.errstate(divide="ignore", invalid="ignore"):
-                fac = np.clip(SAFETY * err**ERR_EXPONENT, FAC_MIN, grow[active])
-            fac = np.where(feasible & np.isfinite(fac), fac, FAC_INFEASIBLE)
-            h_all[active] = h * fac
-            grow[active] = np.where(accept, FAC_MAX, 1.0)
-            too_many = (steps[active] + rejected[active]) >= self.max_steps
-            t_now = t[active]
-            stalled = t_now + h * fac <= t_now * (1.0 + MIN_STEP_FRACTION)
-            bad = ~last & (too_many | stalled)
-            failed[active[bad]] = True
-            active = active[~last & ~bad]
-        return s, steps, rejected, failed
-
-    def _initial_step(self, s, p: CellParams, dt, mode):
-        """First trial step: the time over which f changes any component by rtol^-1/2
-        tolerance units (a second-order local error of about one unit), capped at dt. The
-        controller corrects it after one trial (measured cheaper than a curvature estimate
-        from J f, Hairer, Norsett & Wanner 1993, sect. II.4, on the benchmark cells)."""
-        if s.shape[1] == 0:
-            return np.zeros(0)
-        f = self._evaluate(s, np.zeros(s.shape[1]), p, mode, self.network.y, jac=False)
-        rate = self._error_norm(f, s, s, self.network.y)
-        with np.errstate(divide="ignore"):
-            h0 = np.where(rate > 0, 1.0 / (np.sqrt(self.rtol) * rate), np.inf)
-        return np.minimum(h0, dt)
-
-    def _error_norm(self, err, s_old, s_new, y):
-        """``max |err_i| / (atol + rtol |x_i|)`` over all five species and ``|err_w| / (rtol w)``.
-
-        The HI and HeI errors are those of the derived species (err of x_HI = -err of x_HII,
-        err of x_HeI = -(err x_HeII + err x_HeIII)): the minority species of each element
-        is controlled relative to its own abundance, not to the element total.
-        """
-        def mag(v_old, v_new):
-            return np.maximum(np.abs(v_old), np.abs(v_new))
-
-        a0, b0, c0, w0 = s_old
-        a1, b1, c1, w1 = s_new
-        ratios = (
-            np.abs(err[0]) / (self.atol + self.rtol * np.minimum(mag(a0, a1), mag(1.0 - a0, 1.0 - a1))),
-            np.abs(err[1]) / (self.atol + self.rtol * mag(b0, b1)),
-            np.abs(err[2]) / (self.atol + self.rtol * mag(c0, c1)),
-            np.abs(err[1] + err[2]) / (self.atol + self.rtol * mag(y - b0 - c0, y - b1 - c1)),
-            np.abs(err[3]) / (self.rtol * mag(w0, w1)),
-        )
-        return np.maximum.reduce(ratios)
-
-    def _evaluate(self, s, t, p, mode, y, jac):
-        d = derive(s, t, p, y, mode)
-        k, dk = self.table(d.T)
-        return rhs(s, t, p, k, y, mode, dk=dk if jac else None, d=d)
-
-    def _step(self, s, t, h, p: CellParams, mode: str, y: float):
-        """One ROS2 step of every cell: new states, error norms, feasibility."""
-        f, J, f_t = self._evaluate(s, t, p, mode, y, jac=True)
-        w = s[3]
-        # Solve in variables scaled by (1, 1, 1, w) so every entry is O(1).
-        Js = J.copy()
-        Js[3] /= w
-        Js[:, 3] *= w
-        M = -GAMMA * h * Js
-        M[np.arange(4), np.arange(4)] += 1.0
-        LU, piv = lu_factor(M)
-        gh_ft = GAMMA * h * f_t
-        k1 = lu_solve(LU, piv, _scaled(f + gh_ft, w))
-        k1[3] *= w
-        with np.errstate(all="ignore"):
-            s1 = s + h * k1
-            f1 = self._evaluate(s1, t + h, p, mode, y, jac=False)
-            k2 = lu_solve(LU, piv, _scaled(f1 - 2.0 * k1 - gh_ft, w))
-            k2[3] *= w
-            s_new = s + h * (1.5 * k1 + 0.5 * k2)
-            err_vec = 0.5 * h * (k1 + k2)
-            err = self._error_norm(err_vec, s, s_new, y)
-        feasible, s_new = self._project(s_new, y, mode)
-        feasible &= np.isfinite(err)
-        return s_new, err, feasible
-
-    def _project(self, s, y, mode):
-        """Reject clearly unphysical states; clip round-off onto the simplex (conserving exactly)."""
-        a, b, c, w = s
-        tol = self.atol
-        feasible = (np.isfinite(s).all(axis=0) & (a >= -tol) & (a <= 1.0 + tol) & (b >= -tol) & (c >= -tol)
-                    & (b + c <= y + tol) & (w > 0))
-        a = np.clip(a, 0.0, 1.0)
-        b = np.maximum(b, 0.0)
-        c = np.maximum(c, 0.0)
-        he = b + c
-        shrink = np.where(he > y, y / np.where(he > 0, he, 1.0), 1.0)
-        b, c = b * shrink, c * shrink
-        if mode != ISOTHERMAL:
-            w = np.maximum(w, self.T_floor * (1.0 + y + a + b + 2.0 * c))
-        return feasible, np.stack([a, b, c, w])
+        failed = np.zeros(n, dtype=np.bool_)
+        A_c, B_c = cells.params.compton
+        integrate(s, np.ascontiguousarray(cells.dt), pack_params(cells.params), float(A_c), float(B_c),
+                  *self.table.kernel_args, float(self.network.y), MODE_CODE[mode], self.rtol, self.atol,
+                  self.T_floor, self.max_steps, *self._tableau.arrays(), self._h0_exponent, steps, rejected,
+                  failed)
+        return s.T, steps, rejected, failed
 
     def _result(self, cells: Cells, s, mode, steps, rejected, failed) -> AdvanceResult:
         y = self.network.y
@@ -330,12 +209,6 @@ class FastSolver:
             T=T.reshape(shp), n_H=n_H.reshape(shp), x=Abundances(*(v.reshape(shp) for v in x)),
             u=u.reshape(shp), steps=steps.reshape(shp),
             rejected=rejected.reshape(shp), failed=failed.reshape(shp))
-
-
-def _scaled(v, w):
-    out = v.copy()
-    out[3] = out[3] / w
-    return out
 
 
 def advance(dt, n_H, x, T=None, u=None, z: float = 0.0, rates="kwh96", uvb=None, X: float = 0.76,

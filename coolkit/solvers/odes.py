@@ -42,6 +42,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from .. import constants
@@ -166,8 +167,183 @@ def energy_variable(T, x_HII, x_HeII, x_HeIII, y: float, mode: str):
     return T * (1.0 + y + x_HII + x_HeII + 2.0 * x_HeIII)
 
 
-def rhs(s, t, p: CellParams, k, y: float, mode: str, dk=None, d: Derived | None = None):
+#: Integer codes of the modes inside the compiled kernels.
+MODE_CODE = {ISOCHORIC: 0, ISOBARIC: 1, ISOTHERMAL: 2}
+_ISOCHORIC, _ISOBARIC, _ISOTHERMAL = 0, 1, 2
+#: Columns of the per-cell parameter matrix of the compiled kernels (:func:`pack_params`).
+N_PARAMS = 10
+_K_B = constants.k_B
+
+
+def pack_params(p: CellParams) -> np.ndarray:
+    """The per-cell constants as one C-contiguous ``(n, N_PARAMS)`` array for the kernels:
+    n_H0, pressure, dlnrho_dt, q_extra, Gamma_HI, Gamma_HeI, Gamma_HeII, eps_HI, eps_HeI, eps_HeII."""
+    cols = (p.n_H0, p.pressure, p.dlnrho_dt, p.q_extra) + tuple(p.photo)
+    n = np.size(p.n_H0)
+    return np.ascontiguousarray(np.stack([np.broadcast_to(np.asarray(c, dtype=float), (n,)) for c in cols],
+                                         axis=1))
+
+
+@numba.njit(cache=True)
+def cell_rhs(s, t, par, A_c, B_c, k, dk, y, mode, f, J, ft, jac):  # pragma: no cover - compiled
+    """Right-hand side of ONE cell into ``f`` (4,); with ``jac`` also ``J`` (4, 4) and ``ft`` (4,).
+
+    ``s`` = (x_HII, x_HeII, x_HeIII, w); ``par`` one row of :func:`pack_params`; ``k``, ``dk``
+    the :data:`GROUPS` coefficients and dk/dT at the cell's temperature; ``mode`` a
+    :data:`MODE_CODE`. The equations are those of the module docstring; the Jacobian is their
+    exact derivative (chain rule through n_e, T(s) and, isobaric, n_H(w)).
+    """
+    a, b, c, w = s[0], s[1], s[2], s[3]
+    xe = a + b + 2.0 * c
+    N = 1.0 + y + xe
+    T = w if mode == _ISOTHERMAL else w / N
+    if mode == _ISOBARIC:
+        n_H = par[1] / w
+    elif par[2] != 0.0:
+        n_H = par[0] * np.exp(par[2] * t)
+    else:
+        n_H = par[0]
+    HI = 1.0 - a
+    HeI = y - b - c
+    G_HI, G_HeI, G_HeII, e_HI, e_HeI, e_HeII = par[4], par[5], par[6], par[7], par[8], par[9]
+    ne = xe * n_H
+    ion_H = k[0] * ne + G_HI
+    rec_H = k[3] * ne
+    ion_He1 = k[1] * ne + G_HeI
+    rec_He2 = k[4] * ne
+    ion_He2 = k[2] * ne + G_HeII
+    rec_He3 = k[5] * ne
+    R1 = ion_H * HI - rec_H * a
+    R3 = ion_He2 * b - rec_He3 * c
+    R2 = ion_He1 * HeI - rec_He2 * b - R3
+    S = k[6] * HI + k[7] * HeI + k[8] * a + k[9] * b + k[10] * c
+    ee = k[11] * b
+    psi = A_c + B_c * T
+    heat = e_HI * HI + e_HeI * HeI + e_HeII * b + par[3]
+    Q = (n_H * xe * S + n_H * n_H * xe * xe * ee + xe * psi - heat) / _K_B
+    if mode == _ISOTHERMAL:
+        Fw = 0.0
+    elif mode == _ISOBARIC:
+        Fw = -_CP_FACTOR * Q
+    else:
+        Fw = _CV_FACTOR * (par[2] * w - Q)
+    f[0] = R1
+    f[1] = R2
+    f[2] = R3
+    f[3] = Fw
+    if not jac:
+        return
+    # d/dn_e of each reaction rate (E), and d/dT at fixed n_e (D).
+    E1 = k[0] * HI - k[3] * a
+    E3 = k[2] * b - k[5] * c
+    E2 = k[1] * HeI - k[4] * b - E3
+    D1 = (dk[0] * HI - dk[3] * a) * ne
+    D3 = (dk[2] * b - dk[5] * c) * ne
+    D2 = (dk[1] * HeI - dk[4] * b) * ne - D3
+    # Partials at fixed T and n_H w.r.t. (a, b, c), including the n_e path
+    # (d n_e / d(a, b, c) = n_H (1, 1, 2)).
+    J[0, 0] = -ion_H - rec_H + E1 * n_H
+    J[0, 1] = E1 * n_H
+    J[0, 2] = 2.0 * E1 * n_H
+    J[2, 0] = E3 * n_H
+    J[2, 1] = ion_He2 + E3 * n_H
+    J[2, 2] = -rec_He3 + 2.0 * E3 * n_H
+    J[1, 0] = E2 * n_H
+    J[1, 1] = -ion_He1 - rec_He2 - ion_He2 + E2 * n_H
+    J[1, 2] = -ion_He1 + rec_He3 + 2.0 * E2 * n_H
+    n2 = n_H * n_H
+    dQ_a = (n_H * (S + xe * (k[8] - k[6])) + 2.0 * n2 * xe * ee + psi + e_HI) / _K_B
+    dQ_b = (n_H * (S + xe * (k[9] - k[7])) + n2 * (2.0 * xe * ee + xe * xe * k[11])
+            + psi + e_HeI - e_HeII) / _K_B
+    dQ_c = (n_H * (2.0 * S + xe * (k[10] - k[7])) + 4.0 * n2 * xe * ee + 2.0 * psi + e_HeI) / _K_B
+    dQ_T = (n_H * xe * (dk[6] * HI + dk[7] * HeI + dk[8] * a + dk[9] * b + dk[10] * c)
+            + n2 * xe * xe * dk[11] * b + xe * B_c) / _K_B
+    dQ_n = (xe * S + 2.0 * n_H * xe * xe * ee) / _K_B
+    if mode == _ISOTHERMAL:
+        wfac = 0.0
+        direct_w = 0.0
+    elif mode == _ISOBARIC:
+        wfac = -_CP_FACTOR
+        direct_w = 0.0
+    else:
+        wfac = -_CV_FACTOR
+        direct_w = _CV_FACTOR * par[2]
+    J[3, 0] = wfac * dQ_a
+    J[3, 1] = wfac * dQ_b
+    J[3, 2] = wfac * dQ_c
+    dF_T0, dF_T1, dF_T2, dF_T3 = D1, D2, D3, wfac * dQ_T
+    dF_n0, dF_n1, dF_n2, dF_n3 = E1 * xe, E2 * xe, E3 * xe, wfac * dQ_n
+    if mode == _ISOTHERMAL:
+        J[0, 3] = dF_T0
+        J[1, 3] = dF_T1
+        J[2, 3] = dF_T2
+        J[3, 3] = dF_T3
+    else:
+        dT_ds = -T / N
+        J[0, 0] += dF_T0 * dT_ds
+        J[1, 0] += dF_T1 * dT_ds
+        J[2, 0] += dF_T2 * dT_ds
+        J[3, 0] += dF_T3 * dT_ds
+        J[0, 1] += dF_T0 * dT_ds
+        J[1, 1] += dF_T1 * dT_ds
+        J[2, 1] += dF_T2 * dT_ds
+        J[3, 1] += dF_T3 * dT_ds
+        J[0, 2] += 2.0 * dF_T0 * dT_ds
+        J[1, 2] += 2.0 * dF_T1 * dT_ds
+        J[2, 2] += 2.0 * dF_T2 * dT_ds
+        J[3, 2] += 2.0 * dF_T3 * dT_ds
+        J[0, 3] = dF_T0 / N
+        J[1, 3] = dF_T1 / N
+        J[2, 3] = dF_T2 / N
+        J[3, 3] = dF_T3 / N
+    J[3, 3] += direct_w
+    if mode == _ISOBARIC:
+        dn_dw = -n_H / w
+        J[0, 3] += dF_n0 * dn_dw
+        J[1, 3] += dF_n1 * dn_dw
+        J[2, 3] += dF_n2 * dn_dw
+        J[3, 3] += dF_n3 * dn_dw
+        ft[0] = 0.0
+        ft[1] = 0.0
+        ft[2] = 0.0
+        ft[3] = 0.0
+    else:
+        g = n_H * par[2]
+        ft[0] = dF_n0 * g
+        ft[1] = dF_n1 * g
+        ft[2] = dF_n2 * g
+        ft[3] = dF_n3 * g
+
+
+@numba.njit(cache=True)
+def _rhs_cells(s, t, par, A_c, B_c, k, dk, y, mode, f, J, ft, jac):  # pragma: no cover - compiled
+    n = s.shape[1]
+    sc = np.empty(4)
+    kc = np.empty(k.shape[0])
+    dkc = np.zeros(k.shape[0])
+    fc = np.empty(4)
+    Jc = np.zeros((4, 4))
+    ftc = np.zeros(4)
+    for i in range(n):
+        for j in range(4):
+            sc[j] = s[j, i]
+        for g in range(kc.size):
+            kc[g] = k[g, i]
+            if jac:
+                dkc[g] = dk[g, i]
+        cell_rhs(sc, t[i], par[i], A_c, B_c, kc, dkc, y, mode, fc, Jc, ftc, jac)
+        for j in range(4):
+            f[j, i] = fc[j]
+            if jac:
+                ft[j, i] = ftc[j]
+                for m in range(4):
+                    J[j, m, i] = Jc[j, m]
+
+
+def rhs(s, t, p: CellParams, k, y: float, mode: str, dk=None):
     """Time derivative of states ``s`` (shape (4, n)); with ``dk`` also the Jacobian.
+
+    The same compiled equations (:func:`cell_rhs`) the fast solver integrates, looped over cells.
 
     Parameters
     ----------
@@ -184,8 +360,6 @@ def rhs(s, t, p: CellParams, k, y: float, mode: str, dk=None, d: Derived | None 
         One of :data:`MODES`.
     dk : ndarray, optional
         dk/dT of the groups; when given, the Jacobian is returned too.
-    d : Derived, optional
-        Precomputed :func:`derive` of ``s``.
 
     Returns
     -------
@@ -194,80 +368,15 @@ def rhs(s, t, p: CellParams, k, y: float, mode: str, dk=None, d: Derived | None 
         Only with ``dk``: ``J[i, j] = d f_i / d s_j`` and the explicit time
         derivative ``d f / d t`` (non-zero only with compression).
     """
-    a, b, c, w = s
-    d = derive(s, t, p, y, mode) if d is None else d
-    T, n_H, HI, HeI, xe = d.T, d.n_H, d.HI, d.HeI, d.xe
-    ci_HI, ci_HeI, ci_HeII, r_HII, r_HeII, r_HeIII, c_HI, c_HeI, c_HII, c_HeII, c_HeIII, c_ee = k
-    G = p.photo
-    ne = xe * n_H
-    ion_H, rec_H = ci_HI * ne + G.Gamma_HI, r_HII * ne
-    ion_He1, rec_He2 = ci_HeI * ne + G.Gamma_HeI, r_HeII * ne
-    ion_He2, rec_He3 = ci_HeII * ne + G.Gamma_HeII, r_HeIII * ne
-    R1 = ion_H * HI - rec_H * a
-    R3 = ion_He2 * b - rec_He3 * c
-    R2 = ion_He1 * HeI - rec_He2 * b - R3
-    S = c_HI * HI + c_HeI * HeI + c_HII * a + c_HeII * b + c_HeIII * c
-    ee = c_ee * b
+    s = np.ascontiguousarray(s, dtype=float)
+    n = s.shape[1]
+    t = np.ascontiguousarray(np.broadcast_to(np.asarray(t, dtype=float), (n,)))
+    k = np.ascontiguousarray(k, dtype=float)
+    jac = dk is not None
+    dk = np.ascontiguousarray(dk, dtype=float) if jac else np.zeros((1, 1))
+    f = np.empty((4, n))
+    J = np.empty((4, 4, n)) if jac else np.empty((1, 1, 1))
+    ft = np.empty((4, n)) if jac else np.empty((1, 1))
     A_c, B_c = p.compton
-    psi = A_c + B_c * T
-    heat = G.eps_HI * HI + G.eps_HeI * HeI + G.eps_HeII * b + p.q_extra
-    Q = (n_H * xe * S + n_H**2 * xe**2 * ee + xe * psi - heat) / constants.k_B
-    if mode == ISOTHERMAL:
-        Fw = np.zeros_like(w)
-    elif mode == ISOBARIC:
-        Fw = -_CP_FACTOR * Q
-    else:
-        Fw = _CV_FACTOR * (p.dlnrho_dt * w - Q)
-    f = np.stack([R1, R2, R3, Fw])
-    if dk is None:
-        return f
-    dci_HI, dci_HeI, dci_HeII, dr_HII, dr_HeII, dr_HeIII, dc_HI, dc_HeI, dc_HII, dc_HeII, dc_HeIII, dc_ee = dk
-    # d/dn_e of each reaction rate, and d/dT at fixed n_e.
-    E1 = ci_HI * HI - r_HII * a
-    E3 = ci_HeII * b - r_HeIII * c
-    E2 = ci_HeI * HeI - r_HeII * b - E3
-    D1 = (dci_HI * HI - dr_HII * a) * ne
-    D3 = (dci_HeII * b - dr_HeIII * c) * ne
-    D2 = (dci_HeI * HeI - dr_HeII * b) * ne - D3
-    zero = np.zeros_like(a)
-    # Partials at fixed T and n_H w.r.t. (a, b, c), including the n_e path
-    # (d n_e / d(a, b, c) = n_H (1, 1, 2)).
-    P = np.empty((4, 3) + a.shape)
-    P[0] = (-ion_H - rec_H + E1 * n_H, E1 * n_H, 2.0 * E1 * n_H)
-    P[2] = (E3 * n_H, ion_He2 + E3 * n_H, -rec_He3 + 2.0 * E3 * n_H)
-    P[1] = (E2 * n_H, -ion_He1 - rec_He2 - ion_He2 + E2 * n_H, -ion_He1 + rec_He3 + 2.0 * E2 * n_H)
-    dQ_a = n_H * (S + xe * (c_HII - c_HI)) + 2.0 * n_H**2 * xe * ee + psi + G.eps_HI
-    dQ_b = (n_H * (S + xe * (c_HeII - c_HeI)) + n_H**2 * (2.0 * xe * ee + xe**2 * c_ee)
-            + psi + G.eps_HeI - G.eps_HeII)
-    dQ_c = n_H * (2.0 * S + xe * (c_HeIII - c_HeI)) + 4.0 * n_H**2 * xe * ee + 2.0 * psi + G.eps_HeI
-    dQ_T = n_H * xe * (dc_HI * HI + dc_HeI * HeI + dc_HII * a + dc_HeII * b + dc_HeIII * c) \
-        + n_H**2 * xe**2 * dc_ee * b + xe * B_c
-    dQ_n = xe * S + 2.0 * n_H * xe**2 * ee
-    dQ = np.stack([dQ_a, dQ_b, dQ_c]) / constants.k_B
-    dQ_T, dQ_n = dQ_T / constants.k_B, dQ_n / constants.k_B
-    if mode == ISOTHERMAL:
-        wfac, direct_w = zero, zero
-    elif mode == ISOBARIC:
-        wfac, direct_w = -_CP_FACTOR + zero, zero
-    else:
-        wfac, direct_w = -_CV_FACTOR + zero, _CV_FACTOR * p.dlnrho_dt + zero
-    P[3] = wfac * dQ
-    dF_T = np.stack([D1, D2, D3, wfac * dQ_T])
-    dF_n = np.stack([E1 * xe, E2 * xe, E3 * xe, wfac * dQ_n])
-    J = np.empty((4, 4) + a.shape)
-    if mode == ISOTHERMAL:
-        J[:, :3] = P
-        J[:, 3] = dF_T
-    else:
-        N = 1.0 + y + xe
-        dT_ds = -T / N
-        J[:, 0] = P[:, 0] + dF_T * dT_ds
-        J[:, 1] = P[:, 1] + dF_T * dT_ds
-        J[:, 2] = P[:, 2] + 2.0 * dF_T * dT_ds
-        J[:, 3] = dF_T / N
-    J[3, 3] += direct_w
-    if mode == ISOBARIC:
-        J[:, 3] += dF_n * (-n_H / w)
-    f_t = dF_n * (n_H * p.dlnrho_dt) if mode != ISOBARIC else np.zeros_like(f)
-    return f, J, f_t
-
+    _rhs_cells(s, t, pack_params(p), float(A_c), float(B_c), k, dk, float(y), MODE_CODE[mode], f, J, ft, jac)
+    return (f, J, ft) if jac else f

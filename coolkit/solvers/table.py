@@ -15,11 +15,9 @@ rate set above 1e4 K (measured by the test suite), except within one table
 interval of a discontinuity of a fit (e.g. the 5500 K switch of the
 Abel et al. 1997 HII recombination), where the cubic bridges the jump.
 
-The lookup is one fused numba kernel (one pass over the cells, no
-temporaries); the pure-numpy path :meth:`RateTable.lookup_numpy` gives the
-same numbers and is used when numba is not installed. The benchmark
-(``benchmarks/bench_solvers.py``) measured the kernel ~8x faster than the
-numpy path on 1e5 cells, where the lookup dominated a solver step.
+The lookup is compiled with numba: :func:`rates_at` evaluates all groups
+at one temperature (called inside the fast solver's per-cell kernel), and
+calling the table loops it over an array of temperatures.
 
 Coefficients below :data:`K_FLOOR` (physically zero: Boltzmann factors
 that underflow) are tabulated as ``K_FLOOR``. Temperatures outside the
@@ -28,12 +26,8 @@ table are evaluated at its edge.
 
 from __future__ import annotations
 
+import numba
 import numpy as np
-
-try:
-    import numba
-except ImportError:  # pragma: no cover - numba is a soft dependency
-    numba = None
 
 from ..network import Network
 from .odes import GROUPS, grouped_coefficients
@@ -49,6 +43,9 @@ POINTS_PER_DEX = 200
 #: Relative step in ln T of the central difference for node slopes
 #: (truncation ~ step^2, rounding ~ 1e-16 / step: both ~1e-10 here).
 _SLOPE_STEP = 1.0e-5
+#: Within an interval ``k = k_i exp(d)``, d = p(t) - ln k_i; for |d| below this the
+#: exponential is a short Taylor series (one exp call per group saved), else ``exp``.
+_SERIES_MAX = 0.125
 
 
 class RateTable:
@@ -84,53 +81,63 @@ class RateTable:
         f0, f1, m0, m1 = f[:, :-1], f[:, 1:], m[:, :-1], m[:, 1:]
         # p(t) = f0 + m0 t + (3(f1-f0) - 2m0 - m1) t^2 + (2(f0-f1) + m0 + m1) t^3, t in [0, 1]
         coef = np.stack([f0, m0, 3.0 * (f1 - f0) - 2.0 * m0 - m1, 2.0 * (f0 - f1) + m0 + m1])
-        # (power x group, interval): one gather along the last axis per lookup
-        self._coef = np.ascontiguousarray(coef.reshape(4 * len(GROUPS), n - 1))
-        self._coef_rows = np.ascontiguousarray(self._coef.T)  # one cache-friendly row per interval
-        self._n_int = n - 1
+        # one cache-friendly row per interval: (interval, power x group), then k at the left node
+        rows = np.concatenate([coef.reshape(4 * len(GROUPS), n - 1), np.exp(f0)])
+        self._coef_rows = np.ascontiguousarray(rows.T)
+
+    @property
+    def kernel_args(self) -> tuple:
+        """``(coef_rows, lnT0, h, T_min, T_max)``: the arguments :func:`rates_at` needs."""
+        return self._coef_rows, self.lnT0, self.h, self.T_min, self.T_max
 
     def __call__(self, T) -> tuple[np.ndarray, np.ndarray]:
         """Coefficients and dk/dT at T (1-D array), each of shape (len(GROUPS), n)."""
-        if _lookup_kernel is None:  # pragma: no cover
-            return self.lookup_numpy(T)
-        T = np.ascontiguousarray(T, dtype=float)
+        T = np.ascontiguousarray(T, dtype=float).ravel()
         k = np.empty((len(GROUPS), T.size))
         dk = np.empty_like(k)
-        _lookup_kernel(self._coef_rows, self.lnT0, self.h, self.T_min, self.T_max, T, k, dk)
+        _lookup_cells(*self.kernel_args, T, k, dk)
         return k, dk
 
-    def lookup_numpy(self, T) -> tuple[np.ndarray, np.ndarray]:
-        """Same as calling the table, with numpy array operations only."""
-        T = np.asarray(T, dtype=float)
-        lnT = np.log(np.clip(T, self.T_min, self.T_max))
-        u = (lnT - self.lnT0) / self.h
-        i = np.minimum(u.astype(np.intp), self._n_int - 1)
-        t = u - i
-        c = self._coef[:, i].reshape(4, len(GROUPS), -1)
-        p = c[0] + t * (c[1] + t * (c[2] + t * c[3]))
-        dp = c[1] + t * (2.0 * c[2] + 3.0 * t * c[3])
-        k = np.exp(p)
-        inside = (T > self.T_min) & (T < self.T_max)
-        return k, k * (dp / self.h) * np.where(inside, 1.0 / T, 0.0)
 
+@numba.njit(cache=True)
+def rates_at(coef, lnT0, h, T_min, T_max, T, k, dk, with_dk):  # pragma: no cover - compiled
+    """All groups at one temperature T into ``k`` (and dk/dT into ``dk`` if ``with_dk``).
 
-def _lookup(coef, lnT0, h, T_min, T_max, T, k, dk):  # pragma: no cover - compiled by numba
+    ``coef`` is the (interval, 5 x group) table: row i holds the Hermite cubic coefficients
+    of every group on [ln T_i, ln T_i+1] and the coefficients k_i at its left node. Outside [T_min, T_max] the edge value is used
+    and dk/dT = 0.
+    """
     n_groups = k.shape[0]
     n_int = coef.shape[0]
+    Tj = min(max(T, T_min), T_max)
+    u = (np.log(Tj) - lnT0) / h
+    i = min(int(u), n_int - 1)
+    t = u - i
+    inv = 1.0 / (T * h) if (T > T_min) and (T < T_max) else 0.0
+    row = coef[i]
+    for g in range(n_groups):
+        c1 = row[n_groups + g]
+        c2 = row[2 * n_groups + g]
+        c3 = row[3 * n_groups + g]
+        d = t * (c1 + t * (c2 + t * c3))
+        if abs(d) < _SERIES_MAX:
+            # exp(d) by its Taylor series to d^7 (relative error < 1.6e-12 for |d| < 1/8)
+            e = 1.0 + d * (1.0 + d * (0.5 + d * (1.0 / 6.0 + d * (1.0 / 24.0 + d * (
+                1.0 / 120.0 + d * (1.0 / 720.0 + d * (1.0 / 5040.0)))))))
+            v = row[4 * n_groups + g] * e
+        else:
+            v = np.exp(row[g] + d)
+        k[g] = v
+        if with_dk:
+            dk[g] = v * (c1 + t * (2.0 * c2 + 3.0 * t * c3)) * inv
+
+
+@numba.njit(cache=True)
+def _lookup_cells(coef, lnT0, h, T_min, T_max, T, k, dk):  # pragma: no cover - compiled
+    kc = np.empty(k.shape[0])
+    dkc = np.empty(k.shape[0])
     for j in range(T.size):
-        Tj = min(max(T[j], T_min), T_max)
-        u = (np.log(Tj) - lnT0) / h
-        i = min(int(u), n_int - 1)
-        t = u - i
-        inv = 1.0 / (T[j] * h) if (T[j] > T_min) and (T[j] < T_max) else 0.0
-        for g in range(n_groups):
-            c0 = coef[i, g]
-            c1 = coef[i, n_groups + g]
-            c2 = coef[i, 2 * n_groups + g]
-            c3 = coef[i, 3 * n_groups + g]
-            v = np.exp(c0 + t * (c1 + t * (c2 + t * c3)))
-            k[g, j] = v
-            dk[g, j] = v * (c1 + t * (2.0 * c2 + 3.0 * t * c3)) * inv
-
-
-_lookup_kernel = None if numba is None else numba.njit(cache=True, fastmath=False)(_lookup)
+        rates_at(coef, lnT0, h, T_min, T_max, T[j], kc, dkc, True)
+        for g in range(kc.size):
+            k[g, j] = kc[g]
+            dk[g, j] = dkc[g]

@@ -58,17 +58,10 @@ def evaluate_chunk(recipe: Recipe, chunk: Chunk) -> dict[str, np.ndarray]:
         network = _network(recipe.rates, recipe.uvb, recipe.X, recipe.case, recipe.shielding)
         columns = cooling_curve(T[None, :], nH[:, None], z, network=network).columns()
     else:
-        columns = _tracks()(recipe.kind, nH, T, recipe.T0, recipe.rates, recipe.uvb, z, recipe.X, recipe.case)
-    return {k: np.array(v, dtype=float) for k, v in columns.items() if k not in GRID_COLUMNS}
-
-
-def _tracks():
-    try:
         from ..solvers.tracks import cooling_tracks
-    except ImportError as exc:
-        raise ValueError("non-equilibrium (isochoric/isobaric) tables need coolkit.solvers.tracks."
-                         f"cooling_tracks, which is not available in this installation ({exc})") from None
-    return cooling_tracks
+
+        columns = cooling_tracks(recipe.kind, nH, T, recipe.T0, recipe.rates, recipe.uvb, z, recipe.X, recipe.case)
+    return {k: np.array(v, dtype=float) for k, v in columns.items() if k not in GRID_COLUMNS}
 
 
 def build_table(recipe: Recipe, command: str = "", progress: bool = True, workers: int | None = None,
