@@ -85,8 +85,6 @@ def build_table(recipe: Recipe, command: str = "", progress: bool = True, worker
         raise ValueError("give either --workers or --scheduler, not both")
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise ValueError(f"--workers = {workers!r} must be an integer >= 1")
-    if recipe.kind != "equilibrium":
-        _tracks()  # fail before starting any work
     todo = chunks(recipe)
     bar = tqdm(total=len(todo), unit="chunk", desc="table", file=sys.stderr,
                disable=not (progress and sys.stderr.isatty()))
