@@ -61,16 +61,31 @@ class EquilibriumState:
 
 
 def _fractions(k, n_H, x_e, photo: PhotoRates, y: float) -> Abundances:
-    """Species at fixed electron abundance x_e (balance of each ion)."""
+    """Species at fixed electron abundance x_e (balance of each ion).
+
+    Each ionization/recombination pair is scaled by its larger member before
+    the products are formed, so the ratios stay exact when the rates
+    underflow (cold gas, tiny backgrounds) or overflow (extreme densities);
+    a pair with both rates zero is taken as neutral.
+    """
     r = Network.ionization_rates(k, x_e * n_H, photo)
-    h_norm = 1.0 / (r.ion_HI + r.rec_HII)
-    x_HII = r.ion_HI * h_norm
-    w0 = r.rec_HeII * r.rec_HeIII
-    w1 = r.ion_HeI * r.rec_HeIII
-    w2 = r.ion_HeI * r.ion_HeII
+    ion_H, rec_H = _scaled_pair(r.ion_HI, r.rec_HII)
+    x_HII = ion_H / (ion_H + rec_H)
+    a, b = _scaled_pair(r.ion_HeI, r.rec_HeII)
+    c, d = _scaled_pair(r.ion_HeII, r.rec_HeIII)
+    w0, w1, w2 = b * d, a * d, a * c
+    total = w0 + w1 + w2
+    w0 = np.where(total > 0, w0, 1.0)  # nothing ionizes HeI and nothing recombines HeIII: stays HeI
     norm = y / (w0 + w1 + w2)
     x_HeII, x_HeIII = w1 * norm, w2 * norm
-    return Abundances(r.rec_HII * h_norm, x_HII, w0 * norm, x_HeII, x_HeIII, x_HII + x_HeII + 2.0 * x_HeIII)
+    return Abundances(rec_H / (ion_H + rec_H), x_HII, w0 * norm, x_HeII, x_HeIII, x_HII + x_HeII + 2.0 * x_HeIII)
+
+
+def _scaled_pair(ion, rec):
+    """(ion, rec) divided by max(ion, rec); (0, 1) where both are 0."""
+    scale = np.maximum(ion, rec)
+    safe = np.where(scale > 0, scale, 1.0)
+    return np.where(scale > 0, ion / safe, 0.0), np.where(scale > 0, rec / safe, 1.0)
 
 
 def _collisional(k, y: float, shape) -> Abundances:

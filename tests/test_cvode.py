@@ -35,14 +35,20 @@ def reference():
     return x0, track
 
 
+#: Abundances are compared relative to max(x, FLOOR x element): a species below 1e-9 of its
+#: element (x_HeI ~ 1e-12 at 1e7 K) is held only to round-off of the conservation sums.
+FLOOR = 1e-9
+
+
 def _max_errors(result, track):
     errs = {"T": np.max(np.abs(result.T / track.T - 1))}
     for s in SPECIES:
-        errs[s] = np.max(np.abs(getattr(result.x, s) / getattr(track.x, s) - 1))
+        element = NET.y if s.startswith("He") else 1.0
+        ref = getattr(track.x, s)
+        errs[s] = np.max(np.abs(getattr(result.x, s) - ref) / np.maximum(ref, FLOOR * element))
     return errs
 
 
-# The tight bound is set by round-off: x_HeI ~ 1e-12 at 1e7 K is y - x_HeII - x_HeIII (~1e-5 relative).
 @pytest.mark.parametrize("rtol, bound", [(None, 1e-3), (1e-6, 1e-4)])
 def test_fast_matches_cvode_along_isochoric_cooling(reference, rtol, bound):
     x0, track = reference

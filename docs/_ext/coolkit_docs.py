@@ -8,12 +8,15 @@ At ``builder-inited`` this extension, in order:
    set uses for that process (form, parameters, validity range, reference),
    read from the rate-set files themselves, so the tables cannot drift from
    the data;
-2. runs ``figures/make_figures.py`` (PNGs into ``_generated/figures/``) and
-   every tutorial script ``tutorials/*.py`` / ``tutorials/*.sh`` (in
-   parallel), capturing each tutorial's output (stdout and stderr, merged)
-   into ``_generated/tutorials/<script name>.out``. Tutorials run with the
-   working directory ``_generated/tutorials/``, so files they write (CSV,
-   PNG) can be shown in the page.
+2. runs the build scripts of :data:`BUILD_SCRIPTS` (``figures/make_figures.py``:
+   PNGs into ``_generated/figures/``; ``figures/validation_report.py``: a
+   quick ``coolkit validate`` run and its metrics tables into
+   ``_generated/validation/``) and every tutorial script ``tutorials/*.py`` /
+   ``tutorials/*.sh``, in parallel (as many at once as there are CPUs,
+   longest first), capturing each tutorial's output
+   (stdout and stderr, merged) into ``_generated/tutorials/<script name>.out``.
+   Tutorials run with the working directory ``_generated/tutorials/``, so
+   files they write (CSV, PNG) can be shown in the page.
 
 Any script that exits non-zero raises :class:`TutorialError`, which aborts
 the Sphinx build with the script's output: a broken tutorial or figure can
@@ -22,6 +25,7 @@ never be published.
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import subprocess
@@ -37,6 +41,14 @@ DOCS = Path(__file__).resolve().parents[1]
 GENERATED = DOCS / "_generated"
 #: Per-script time limit [s]; the whole docs build should stay near 1-2 min.
 TIMEOUT = 300
+#: Build scripts: (script relative to docs/, the _generated/ folder it writes into,
+#: extra arguments). The folder is the first argument; the log is
+#: <folder>/<script stem>[-<args>].log. make_figures.py runs as two jobs.
+BUILD_SCRIPTS = (("figures/make_figures.py", "figures", ("rates",)),
+                 ("figures/make_figures.py", "figures", ("curves",)),
+                 ("figures/validation_report.py", "validation", ()))
+#: Durations of the last build's scripts (used to start the longest first).
+DURATIONS = GENERATED / "durations.json"
 
 
 class TutorialError(RuntimeError):
@@ -158,48 +170,76 @@ def _command(script: Path) -> list[str]:
     raise TutorialError(f"{script}: unknown script type (expected .py or .sh)")
 
 
+def _parallel_jobs() -> int:
+    """How many scripts run at once: $COOLKIT_DOCS_JOBS, else the number of CPUs."""
+    value = os.environ.get("COOLKIT_DOCS_JOBS")
+    if value:
+        try:
+            return max(1, int(value))
+        except ValueError:
+            raise TutorialError(f"COOLKIT_DOCS_JOBS={value!r} is not an integer >= 1") from None
+    return max(1, os.cpu_count() or 1)
+
+
+def _previous_durations() -> dict[str, float]:
+    try:
+        return {str(k): float(v) for k, v in json.loads(DURATIONS.read_text(encoding="utf-8")).items()}
+    except (OSError, ValueError, AttributeError):
+        return {}
+
+
 def run_scripts() -> dict[str, float]:
-    """Run the figure script and every tutorial in parallel; raise on any failure."""
-    fig_dir = GENERATED / "figures"
+    """Run the build scripts and every tutorial, :func:`_parallel_jobs` at a time; raise on any failure.
+
+    Scripts start longest first, by the durations of the previous build
+    (``_generated/durations.json``; build scripts first when there is none),
+    which keeps the wall time near (total CPU time) / (number of CPUs)
+    instead of oversubscribing the machine.
+    """
     tut_dir = GENERATED / "tutorials"
-    fig_dir.mkdir(parents=True, exist_ok=True)
     tut_dir.mkdir(parents=True, exist_ok=True)
     env = _environment()
     jobs = []
-    fig_script = DOCS / "figures" / "make_figures.py"
-    jobs.append((fig_script, [sys.executable, str(fig_script), str(fig_dir)], fig_dir / "make_figures.log", env))
+    for rel, folder, args in BUILD_SCRIPTS:
+        script, target = DOCS / rel, GENERATED / folder
+        target.mkdir(parents=True, exist_ok=True)
+        label = "-".join([script.stem, *args])
+        jobs.append((label, script, [sys.executable, str(script), str(target), *args], target / f"{label}.log", env))
     for script in sorted((DOCS / "tutorials").glob("*")):
         if script.suffix in (".py", ".sh"):
-            jobs.append((script, _command(script), tut_dir / f"{script.name}.out",
-                         env))
-    running = []
-    for script, cmd, out_path, job_env in jobs:
-        handle = open(out_path, "w", encoding="utf-8")
-        t0 = time.perf_counter()
-        proc = subprocess.Popen(cmd, cwd=tut_dir, env=job_env, stdout=handle, stderr=subprocess.STDOUT)
-        running.append((script, proc, handle, out_path, t0))
-    durations, failures = {}, []
-    deadline = time.perf_counter() + TIMEOUT
-    pending = list(running)
-    while pending:
-        for item in list(pending):
-            script, proc, handle, out_path, t0 = item
+            jobs.append((script.name, script, _command(script), tut_dir / f"{script.name}.out", env))
+    previous = _previous_durations()
+    order = {job[0]: i for i, job in enumerate(jobs)}
+    default = {job[0]: (float("inf") if order[job[0]] < len(BUILD_SCRIPTS) else 0.0) for job in jobs}
+    queue = sorted(jobs, key=lambda job: (-previous.get(job[0], default[job[0]]), order[job[0]]))
+    slots = _parallel_jobs()
+    durations, failures, running = {}, [], []
+    while queue or running:
+        while queue and len(running) < slots:
+            label, script, cmd, out_path, job_env = queue.pop(0)
+            handle = open(out_path, "w", encoding="utf-8")
+            t0 = time.perf_counter()
+            proc = subprocess.Popen(cmd, cwd=tut_dir, env=job_env, stdout=handle, stderr=subprocess.STDOUT)
+            running.append((label, script, proc, handle, out_path, t0))
+        for item in list(running):
+            label, script, proc, handle, out_path, t0 = item
             rc = proc.poll()
-            if rc is None and time.perf_counter() > deadline:
+            if rc is None and time.perf_counter() - t0 > TIMEOUT:
                 proc.kill()
                 proc.wait()
                 rc = f"timeout after {TIMEOUT} s"
             if rc is None:
                 continue
-            pending.remove(item)
+            running.remove(item)
             handle.close()
-            durations[script.name] = time.perf_counter() - t0
+            durations[label] = time.perf_counter() - t0
             if rc != 0:
-                failures.append(f"{script.relative_to(DOCS)} failed ({rc}); output:\n"
+                failures.append(f"{script.relative_to(DOCS)} ({label}) failed ({rc}); output:\n"
                                 + out_path.read_text(encoding="utf-8")[-4000:])
         time.sleep(0.05)
     if failures:
         raise TutorialError("\n\n".join(failures))
+    DURATIONS.write_text(json.dumps(durations, indent=1, sort_keys=True), encoding="utf-8")
     return durations
 
 

@@ -2,7 +2,10 @@
 
 Usage::
 
-    python docs/figures/make_figures.py OUTDIR
+    python docs/figures/make_figures.py OUTDIR [GROUP ...]
+
+GROUP is a key of :data:`GROUPS` (default: all); the docs build draws the
+groups in parallel.
 
 Run by ``docs/_ext/coolkit_docs.py`` at every docs build; writes PNGs (and
 small reStructuredText notes that depend on which reference files exist)
@@ -34,6 +37,7 @@ from coolkit.plot import save_figure  # noqa: E402
 from coolkit.rates import RateSet, available  # noqa: E402
 from coolkit.rates import bremsstrahlung, photoionization  # noqa: E402
 from coolkit.rates.uvb import KWH96UVB, TreecoolUVB  # noqa: E402
+from coolkit.solvers.tracks import cooling_tracks  # noqa: E402
 from coolkit.species import helium_ratio  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
@@ -441,21 +445,102 @@ def fig_uvb_equilibrium(outdir, treecools):
     (outdir / "uvb_note.inc").write_text(note + "\n")
 
 
-def main(outdir: str) -> None:
+def fig_noneq(outdir):
+    """Isochoric and isobaric non-equilibrium cooling tracks against collisional equilibrium."""
+    rates = "kwh96"
+    T = np.logspace(4.0, 8.0, 241)
+    densities = [1e-2, 1.0]
+    cie = cooling_curve(T, 1.0, 0.0, rates=rates).columns()
+    tracks = {mode: cooling_tracks(mode, densities, T, T0=1e8, rates=rates) for mode in ("isochoric", "isobaric")}
+    y = helium_ratio(0.76)
+    fig, axes = plt.subplots(2, 2, figsize=(10.5, 7.6), sharex=True)
+    (ax_h, ax_he), (ax_l, ax_t) = axes
+    colors = {1e-2: "tab:blue", 1.0: "tab:orange"}
+    widths = {1e-2: 3.0, 1.0: 1.2}      # the two densities coincide: draw the first wide, under the second
+    styles = {"isochoric": "-", "isobaric": "--"}
+    for ax, name in ((ax_h, "x_HI"), (ax_he, "x_HeII"), (ax_l, "cooling_over_nH2")):
+        ax.loglog(T, cie[name], color="k", lw=2.6, alpha=0.8, label="collisional equilibrium")
+        for mode, cols in tracks.items():
+            for j, nH in enumerate(densities):
+                ax.loglog(T, cols[name][j], color=colors[nH], ls=styles[mode], lw=widths[nH],
+                          label=f"{mode}, n$_H$(T$_0$) = {nH:g}")
+    ax_h.set_ylim(1e-7, 2)
+    ax_h.set_ylabel(r"$x_{\rm HI} = n_{\rm HI}/n_{\rm H}$")
+    ax_h.set_title("neutral hydrogen")
+    ax_h.legend(loc="upper left", fontsize=7.5)
+    ax_he.set_ylim(1e-5, 2)
+    ax_he.set_ylabel(r"$n_{\rm HeII}/n_{\rm He}$")
+    ax_he.set_title("singly ionized helium")
+    ax_l.set_ylim(1e-24, 2e-22)
+    ax_l.set_ylabel(r"$\Lambda/n_{\rm H}^2$  [erg cm$^3$ s$^{-1}$]")
+    ax_l.set_title("cooling rate (no UV background, z = 0)")
+    # Why: the cooling time against the recombination times, along the equilibrium curve.
+    # Both scale as 1/n, so their ratio is a function of T alone.
+    rs = RateSet.load(rates)
+    x_e = cie["ne_over_nH"]
+    t_cool_nH = 1.5 * (1.0 + y + x_e) * constants.k_B * T / cie["cooling_over_nH2"]   # t_cool x n_H [s cm^-3]
+    for proc, label, color in (("rr_HII", r"H$^+$ + e (t$_{\rm rec}$ = 1/$\alpha_{\rm HII}$ n$_e$)", "tab:blue"),
+                               ("rr_HeIII", r"He$^{++}$ + e", "tab:purple")):
+        t_rec_nH = 1.0 / (rs.evaluate(proc, T) * x_e)                                     # t_rec x n_H
+        ax_t.loglog(T, t_cool_nH / t_rec_nH, color=color, lw=1.6, label=label)
+    ax_t.axhline(1.0, color="0.4", lw=1.0, ls=":")
+    ax_t.set_ylim(1e-3, 1e2)
+    ax_t.set_ylabel(r"$t_{\rm cool}/t_{\rm rec}$  (equilibrium, isochoric)")
+    ax_t.set_title("cooling time / recombination time (any density)")
+    ax_t.legend(loc="upper left", fontsize=7.5)
+    for ax in (ax_l, ax_t):
+        ax.set_xlabel("T  [K]")
+    for ax in axes.ravel():
+        ax.set_xlim(1e4, 1e8)
+        ax.invert_xaxis()
+    fig.suptitle(f"Non-equilibrium cooling from CIE at T$_0$ = 1e8 K ({rates} rates; time runs to the right)",
+                 y=0.995)
+    fig.tight_layout()
+    finish(fig, outdir, "noneq_tracks.png")
+    # numbers quoted in the text
+    j = int(np.argmin(np.abs(T - 2e4)))
+    iso = tracks["isochoric"]
+    note = (f"At 2e4 K the isochoric track starting at n_H = 1e-2 cm^-3 has x_HI = {iso['x_HI'][0, j]:.3g} "
+            f"against {cie['x_HI'][j]:.3g} in equilibrium, and cools at "
+            f"Lambda/n_H^2 = {iso['cooling_over_nH2'][0, j]:.3g} erg cm^3 s^-1 against {cie['cooling_over_nH2'][j]:.3g}.")
+    (outdir / "noneq_note.inc").write_text(note + "\n")
+
+
+#: Figure groups, so that the docs build can draw them in parallel.
+GROUPS = {
+    "rates": ("collisional_ionization", "recombination", "recombination_cooling", "excitation",
+              "bremsstrahlung", "compton", "cross_sections", "uvb_rates"),
+    "curves": ("cie", "uvb_equilibrium", "noneq"),
+}
+
+
+def main(outdir: str, groups=tuple(GROUPS)) -> None:
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
+    unknown = [g for g in groups if g not in GROUPS]
+    if unknown:
+        raise SystemExit(f"unknown figure group(s) {unknown}; accepted: {', '.join(GROUPS)}")
+    wanted = {name for g in groups for name in GROUPS[g]}
     treecools = treecool_files()
-    fig_collisional_ionization(out)
-    fig_recombination(out)
-    fig_recombination_cooling(out)
-    fig_excitation(out)
-    fig_bremsstrahlung(out)
-    fig_compton(out)
-    fig_cross_sections(out)
-    fig_uvb_rates(out, treecools)
-    fig_cie(out, read_sd93())
-    fig_uvb_equilibrium(out, treecools)
+    figures = {
+        "collisional_ionization": lambda: fig_collisional_ionization(out),
+        "recombination": lambda: fig_recombination(out),
+        "recombination_cooling": lambda: fig_recombination_cooling(out),
+        "excitation": lambda: fig_excitation(out),
+        "bremsstrahlung": lambda: fig_bremsstrahlung(out),
+        "compton": lambda: fig_compton(out),
+        "cross_sections": lambda: fig_cross_sections(out),
+        "uvb_rates": lambda: fig_uvb_rates(out, treecools),
+        "cie": lambda: fig_cie(out, read_sd93()),
+        "uvb_equilibrium": lambda: fig_uvb_equilibrium(out, treecools),
+        "noneq": lambda: fig_noneq(out),
+    }
+    for name, draw in figures.items():
+        if name in wanted:
+            draw()
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else str(Path(__file__).resolve().parents[1] / "_generated" / "figures"))
+    args = sys.argv[1:]
+    main(args[0] if args else str(Path(__file__).resolve().parents[1] / "_generated" / "figures"),
+         tuple(args[1:]) or tuple(GROUPS))

@@ -1,0 +1,15 @@
+# Tutorial: non-equilibrium cooling of one cell from the command line.
+# Run it yourself:  bash docs/tutorials/noneq_cli.sh
+# Gas at n_H = 0.1 cm^-3 starts in collisional ionization equilibrium at 1e7 K and
+# cools at constant density down to 1e4 K; 6 samples, as an aligned table.
+coolkit evolve --mode isochoric --T0 1e7 --nH 0.1 --T-end 1e4 --samples 6 --format table \
+    | cut -c1-130
+# The same with the CVODE reference integrator (slower; same rows):
+coolkit evolve --mode isochoric --T0 1e7 --nH 0.1 --T-end 1e4 --samples 6 --format table --solver cvode \
+    | cut -c1-130
+# Full runs (200 samples, the default) at constant density and at constant pressure, as CSV:
+coolkit evolve --mode isochoric --T0 1e7 --nH 0.1 --T-end 1e4 -o noneq_isochoric.csv
+coolkit evolve --mode isobaric --T0 1e7 --nH 0.1 --T-end 1e4 -o noneq_isobaric.csv
+# a header and 201 rows each (t = 0 and the samples); the columns, every process included:
+wc -l noneq_isochoric.csv noneq_isobaric.csv
+head -n 1 noneq_isochoric.csv | tr ',' ' ' | fold -s -w 100

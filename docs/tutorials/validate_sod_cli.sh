@@ -1,0 +1,16 @@
+# Tutorial: reproduce a validation problem (the Sod shock tube) with both 1D hydro solvers.
+# Run it yourself:  bash docs/tutorials/validate_sod_cli.sh
+here=$PWD
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+coolkit validate sod --solver both --N 100 --out sod-report
+ls sod-report
+# metrics, parameters and the coolkit version of the grid run
+cat sod-report/sod_grid.json
+# the SPH run: only its metrics
+python -c "import json; print(json.dumps(json.load(open('sod-report/sod_sph.json'))['metrics'], indent=1))"
+# the final profile, one row per cell
+head -4 sod-report/sod_grid.csv
+cp sod-report/sod_grid.png "$here/validate_sod_grid.png"
+cp sod-report/sod_sph.png "$here/validate_sod_sph.png"

@@ -1,0 +1,119 @@
+"""Shared helpers of the reliability suite (not a test module).
+
+* :class:`LoadWorker`: loads tables in a child process with a per-file
+  timeout, so a corrupt file that hangs the HDF5 library is reported as a
+  hang instead of freezing the test run.
+* :func:`small_recipe_text`: a recipe small enough to build in < 1 s.
+* :func:`tables_equal`: bitwise comparison of two CoolingTables.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import select
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+from hypothesis import HealthCheck, settings
+
+
+def rel_settings(max_examples: int):
+    """Hypothesis settings of this suite: an explicit example budget (the folder runs in ~2-3 minutes
+    on 2 shared cores), no per-example deadline (first calls JIT-compile numba kernels)."""
+    return settings(max_examples=max_examples, deadline=None, print_blob=True,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+
+WORKER_CODE = textwrap.dedent(r'''
+    import json, sys, traceback
+    from coolkit.tables import CoolingTable
+    ref = None
+    for line in sys.stdin:
+        path, ref_path = json.loads(line)
+        try:
+            if ref is None and ref_path:
+                ref = CoolingTable.load(ref_path)
+            t = CoolingTable.load(path)
+            same = (all(t.axes[k].tobytes() == ref.axes[k].tobytes() for k in ref.axes)
+                    and sorted(t.data) == sorted(ref.data)
+                    and all(t.data[k].tobytes() == ref.data[k].tobytes() for k in ref.data)
+                    and t.attrs == ref.attrs)
+            out = {"outcome": "identical" if same else "silent-change"}
+        except ValueError as exc:
+            out = {"outcome": "ValueError", "message": str(exc)}
+        except BaseException as exc:
+            out = {"outcome": "other", "message": f"{type(exc).__name__}: {exc}"}
+        sys.stdout.write(json.dumps(out) + "\n")
+        sys.stdout.flush()
+''')
+
+
+class LoadWorker:
+    """``CoolingTable.load`` in a child process, one file at a time, with a timeout."""
+
+    def __init__(self, reference: str, timeout: float = 20.0):
+        self.reference, self.timeout, self.proc = reference, timeout, None
+
+    def _start(self):
+        self.proc = subprocess.Popen([sys.executable, "-c", WORKER_CODE], stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE, text=True, bufsize=1)
+
+    def load(self, path: str) -> dict:
+        if self.proc is None or self.proc.poll() is not None:
+            self._start()
+            timeout = self.timeout + 30.0  # first call also imports coolkit and loads the reference
+        else:
+            timeout = self.timeout
+        self.proc.stdin.write(json.dumps([str(path), str(self.reference)]) + "\n")
+        self.proc.stdin.flush()
+        ready, _, _ = select.select([self.proc.stdout], [], [], timeout)
+        if not ready:
+            self.close()
+            return {"outcome": "hang", "message": f"no answer within {timeout:g} s"}
+        line = self.proc.stdout.readline()
+        if not line:
+            code = self.proc.wait()
+            self.proc = None
+            return {"outcome": "crash", "message": f"worker exited with status {code}"}
+        return json.loads(line)
+
+    def close(self):
+        if self.proc is not None:
+            self.proc.kill()
+            self.proc.wait()
+            self.proc = None
+
+
+def small_recipe_text(uvb: str = "kwh96", n_T: int = 41, n_nH: int = 4, z=(0.0, 1.0)) -> str:
+    zs = ", ".join(repr(float(v)) for v in z)
+    return (f'[table]\nkind = "equilibrium"\nrates = "kwh96"\nuvb = "{uvb}"\nX = 0.76\n\n[grid]\n'
+            f'T = {{ min = 10.0, max = 1.0e9, n = {n_T} }}\nnH = {{ min = 1.0e-4, max = 1.0e2, n = {n_nH} }}\n'
+            f'z = {{ values = [{zs}] }}\n')
+
+
+def tables_equal(a, b) -> bool:
+    """Bitwise equality of axes, data and provenance attributes."""
+    return (all(a.axes[k].tobytes() == b.axes[k].tobytes() for k in b.axes) and sorted(a.data) == sorted(b.data)
+            and all(a.data[k].tobytes() == b.data[k].tobytes() for k in b.data) and a.attrs == b.attrs)
+
+
+def file_sha256(path) -> str:
+    import hashlib
+
+    return hashlib.sha256(open(path, "rb").read()).hexdigest()
+
+
+def coolkit_cmd() -> list[str]:
+    """The installed ``coolkit`` console script (beside the interpreter)."""
+    exe = os.path.join(os.path.dirname(sys.executable), "coolkit")
+    return [exe] if os.path.exists(exe) else [sys.executable, "-m", "coolkit.cli"]
+
+
+#: Case counters reported by conftest.py (key: "<kind>:<name>").
+COUNTS: dict[str, int] = {}
+
+
+def tally(key: str, n: int = 1) -> None:
+    COUNTS[key] = COUNTS.get(key, 0) + n
