@@ -110,8 +110,9 @@ class Cooling:
         self.bad_input = bad_input
         self.density_floor = float(density_floor)
         self.energy_floor = float(energy_floor)
-        if bad_input == "floor" and not (self.density_floor > 0 and self.energy_floor > 0):
-            raise ValueError("bad_input='floor' needs density_floor > 0 and energy_floor > 0 (code units)")
+        if bad_input == "floor" and not (0 < self.density_floor < np.inf and 0 < self.energy_floor < np.inf):
+            raise ValueError(f"bad_input='floor' needs finite density_floor > 0 and energy_floor > 0 (code units); "
+                             f"got {self.density_floor!r}, {self.energy_floor!r}")
         if mode == "table":
             if shielding is not None:
                 raise ValueError("shielding= applies in mode='network'; a table carries its own shielding "
@@ -143,7 +144,7 @@ class Cooling:
         z_axis = self.table.z
         z = self.redshift
         if z_axis.size == 1 or z <= z_axis[0] or z >= z_axis[-1]:
-            if z_axis.size > 1 and not (z_axis[0] <= z <= z_axis[-1]):
+            if not (z_axis[0] <= z <= z_axis[-1]):
                 self._out_of_range("redshift", z, (z_axis[0], z_axis[-1]))
             k, w = (0, 0.0) if (z_axis.size == 1 or z <= z_axis[0]) else (z_axis.size - 2, 1.0)
         else:
@@ -243,6 +244,17 @@ class Cooling:
             i = int(np.flatnonzero(outside.ravel())[0])
             self._out_of_range(f"n_H[{i}]", float(nH.ravel()[i]), (lo, hi))
 
+    def _check_energy_range(self, u, nH):
+        """Apply the out-of-range policy to energies outside the table's T range at each cell's n_H."""
+        lo, hi = self._exact.energy_range(nH.ravel())
+        flat = u.ravel()
+        outside = (flat < lo * (1 - 1e-12)) | (flat > hi * (1 + 1e-12))
+        if outside.any():
+            i = int(np.flatnonzero(outside)[0])
+            value = float(flat[i]) / self.units.specific_energy_cgs
+            bounds = (lo[i] / self.units.specific_energy_cgs, hi[i] / self.units.specific_energy_cgs)
+            self._out_of_range(f"internal_energy[{i}]", value, bounds)
+
     def _user_heating(self, rho, u):
         """User heating per unit mass [erg g^-1 s^-1] at (rho, u) (CGS)."""
         total = np.zeros_like(u)
@@ -286,6 +298,11 @@ class Cooling:
         else:
             if sp is None:
                 raise ValueError("mode='network' needs species= (dict of species mass densities)")
+            for key in SPECIES_KEYS:
+                a = species[key]
+                if not isinstance(a, np.ndarray) or a.dtype != float or a.shape != u.shape:
+                    raise ValueError(f"species[{key!r}] must be a float64 ndarray of the cells' shape {u.shape} "
+                                     "to be updated in place")
             u_new, new_species = self._solve_network(rho, u, dt_s, sp)
         u_new = np.where(dt_s == 0, u, u_new)
         target[...] = u_new / self.units.specific_energy_cgs
@@ -297,6 +314,7 @@ class Cooling:
     def _solve_table(self, rho, u, dt, sp):
         nH = self._nH(rho, sp)
         self._check_nH_range(nH)
+        self._check_energy_range(u, nH)
         shape = u.shape
         flat = [a.ravel() for a in (u, dt, nH, rho)]
         if self.heating is None and self.specific_heating is None:
@@ -331,6 +349,7 @@ class Cooling:
         if self.mode == "table":
             nH = self._nH(rho, sp)
             self._check_nH_range(nH)
+            self._check_energy_range(u, nH)
             R, _ = self._exact.rate_and_temperature(u.ravel(), nH.ravel(), rho.ravel())
             R = R.reshape(u.shape)
         else:
@@ -353,6 +372,7 @@ class Cooling:
         if self.mode == "table" and sp is None:
             nH = self._nH(rho, sp)
             self._check_nH_range(nH)
+            self._check_energy_range(u, nH)
             _, T = self._exact.rate_and_temperature(u.ravel(), nH.ravel(), rho.ravel())
             return T.reshape(u.shape)
         if sp is None:

@@ -19,7 +19,8 @@ the model, with no sub-cycling. Near an equilibrium the linear segment
 gives ``u(t) = u_eq + (u_0 - u_eq) exp(-b t)``: a stable equilibrium is
 approached and never crossed. The table's temperature floor and ceiling
 are absorbing: a cell reaching ``T_min`` (cooling) or ``T_max`` (heating)
-stays there.
+stays there. A cell that starts outside the table is clamped to its edge by
+the kernels; :class:`coolkit.Cooling` applies its out-of-range policy first.
 
 Per-cell tables are interpolated linearly in log10 n_H between the two
 bracketing density rows (the redshift is fixed per call); the kernels are
@@ -203,6 +204,15 @@ class ExactIntegrator:
             raise ValueError("T and lognH nodes must be strictly increasing (and at least 2 T nodes)")
         self.u_factor = _K_OVER_MH / (gamma - 1.0)
         self.gamma = gamma
+
+    def energy_range(self, nH) -> tuple[np.ndarray, np.ndarray]:
+        """Specific energies [erg g^-1] of the table's lowest and highest T at each cell's n_H.
+
+        mu is interpolated linearly in log10 n_H between rows (clamped), as in the kernels.
+        """
+        log_nH = np.log10(nH)
+        lo, hi = (self.u_factor * self.T[i] / np.interp(log_nH, self.lognH, self.mu[:, i]) for i in (0, -1))
+        return lo, hi
 
     def advance(self, u, dt, nH, rho) -> np.ndarray:
         """Specific internal energy [erg g^-1] after dt [s] at fixed density (1D float arrays)."""

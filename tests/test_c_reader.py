@@ -295,7 +295,7 @@ def _cells(table: CoolingTable, z, rng, n=300):
     T = 10.0 ** rng.uniform(ax["log10_T"][0] - 0.5, ax["log10_T"][-1] + 0.5, n)
     rho = nH * constants.m_H / table.X
     u = constants.k_B * T / ((5.0 / 3.0 - 1.0) * 0.6 * constants.m_H)
-    c = Cooling(mode="table", table=table, redshift=z)
+    c = Cooling(mode="table", table=table, redshift=z, out_of_range="clip")
     t_cool = np.abs(c.cooling_time(rho, u))
     t_cool = np.where(np.isfinite(t_cool), t_cool, 1e15)
     dt = t_cool * 10.0 ** rng.uniform(-3, 3, n)
@@ -307,11 +307,15 @@ def _cells(table: CoolingTable, z, rng, n=300):
                                             (CIE, 0.0, 5.0 / 3.0), (CIE, 3.0, 5.0 / 3.0)],
                          ids=["uvb-z2.7", "uvb-z0-gamma1.4", "uvb-z10", "cie", "cie-any-z"])
 def test_advance_matches_cooling_solve(build, path, z, gamma):
-    """coolkit_table_advance == Cooling(mode="table").solve; rate/T == cooling_time/temperature."""
+    """coolkit_table_advance == Cooling(mode="table").solve; rate/T == cooling_time/temperature.
+
+    Cells beyond the table's T range (and, for cie-any-z, a redshift outside a
+    single-z table) are clamped by both under the clip policy.
+    """
     table = CoolingTable.load(path)
     rho, u, dt = _cells(table, z, np.random.default_rng(11))
-    out = _floats(_run(build, "advance", path, gamma.hex(), POLICY["raise"], z.hex(), 0, rows=np.c_[rho, u, dt]))
-    c = Cooling(mode="table", table=table, redshift=z, gamma=gamma)
+    out = _floats(_run(build, "advance", path, gamma.hex(), POLICY["clip"], z.hex(), 0, rows=np.c_[rho, u, dt]))
+    c = Cooling(mode="table", table=table, redshift=z, gamma=gamma, out_of_range="clip")
     u_py = u.copy()
     c.solve(rho, u_py, dt)
     t_cool = c.cooling_time(rho, u)
@@ -344,7 +348,7 @@ def test_clip_policy_matches_python(build):
 def test_threads_give_identical_results(build):
     table = CoolingTable.load(UVB)
     rho, u, dt = _cells(table, 2.7, np.random.default_rng(3), n=2000)
-    assert _run(build, "threads", UVB, (5 / 3).hex(), 0, 2.7.hex(), 0, rows=np.c_[rho, u, dt]) == ["identical"]
+    assert _run(build, "threads", UVB, (5 / 3).hex(), POLICY["clip"], 2.7.hex(), 0, rows=np.c_[rho, u, dt]) == ["identical"]
 
 
 # ------------------------------------------------------------------ errors
@@ -408,6 +412,9 @@ def test_query_errors(build):
          ("NH_OUT_OF_RANGE", 1, "n_H[1]")),
         (("advance", UVB, (5 / 3).hex(), 0, mid, 0), [[0.0, 1e12, 1.0]], ("INVALID_ARGUMENT", 0, "density[0]")),
         (("advance", UVB, (5 / 3).hex(), 0, 10.5.hex(), 0), [[1e-24, 1e12, 1.0]], ("Z_OUT_OF_RANGE", 0, "redshift")),
+        (("advance", UVB, (5 / 3).hex(), 0, mid, 0), [[1e-24, 1e12, 1.0], [1e-24, 1e20, 1.0]],
+         ("T_OUT_OF_RANGE", 1, "internal_energy[1]")),
+        (("advance", CIE, (5 / 3).hex(), 0, 3.0.hex(), 0), [[1e-24, 1e12, 1.0]], ("Z_OUT_OF_RANGE", 0, "redshift")),
         (("advance", UVB, (5 / 3).hex(), 0, (-1.0).hex(), 0), [[1e-24, 1e12, 1.0]],
          ("INVALID_ARGUMENT", -1, "redshift")),
         (("advance", UVB, 1.0.hex(), 0, z0, 0), [[1e-24, 1e12, 1.0]], ("INVALID_ARGUMENT", -1, "gamma")),

@@ -1175,7 +1175,7 @@ static coolkit_status z_slice(const coolkit_table *t, double z, slice_t *s, cool
         return fail(err, COOLKIT_ERR_INVALID_ARGUMENT, -1, 0, "redshift = %.17g must be finite and >= 0", z);
     s->t = t;
     if (nz == 1 || z <= za[0] || z >= za[nz - 1]) {
-        if (nz > 1 && !(za[0] <= z && z <= za[nz - 1]) && t->opts.out_of_range == COOLKIT_RAISE)
+        if (!(za[0] <= z && z <= za[nz - 1]) && t->opts.out_of_range == COOLKIT_RAISE)
             return fail(err, COOLKIT_ERR_Z_OUT_OF_RANGE, 0, z,
                         "redshift = %.17g is outside the table range [%g, %g] "
                         "(out_of_range = COOLKIT_RAISE; use COOLKIT_CLIP to clamp)",
@@ -1242,6 +1242,19 @@ static coolkit_status check_cells(const coolkit_table *t, double z, size_t n, co
                             "n_H[%lu] = %.17g (from density[%lu] = %.17g) is outside the table range [%g, %g] "
                             "(out_of_range = COOLKIT_RAISE; use COOLKIT_CLIP to clamp)",
                             (unsigned long)k, nH, (unsigned long)k, rho[k], t->nH_lo, t->nH_hi);
+        }
+        /* Cooling._check_energy_range: u outside the table's T range at the cell's n_H */
+        for (k = 0; k < n; k++) {
+            slice_t c = *s;
+            double u_lo, u_hi, R;
+            cell_slice(&c, rho[k]);
+            node(&c, 0, &u_lo, &R);
+            node(&c, t->n[2] - 1, &u_hi, &R);
+            if (u[k] < u_lo * (1.0 - NH_RANGE_RTOL) || u[k] > u_hi * (1.0 + NH_RANGE_RTOL))
+                return fail(err, COOLKIT_ERR_T_OUT_OF_RANGE, (long)k, u[k],
+                            "internal_energy[%lu] = %.17g is outside the table range [%g, %g] "
+                            "(out_of_range = COOLKIT_RAISE; use COOLKIT_CLIP to clamp)",
+                            (unsigned long)k, u[k], u_lo, u_hi);
         }
     }
     return COOLKIT_OK;

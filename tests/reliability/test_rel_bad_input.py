@@ -117,12 +117,10 @@ TABLE_SOLVE_CASES = [
         "a non-numeric density gives numpy's 'could not convert string to float' without naming density")),
     pytest.param("density-complex", lambda r, u: (r + 1j, u, 1.0), r"density", marks=bug(
         "complex density is accepted and its imaginary part silently dropped")),
-    pytest.param("energy-above-table-T", lambda r, u: (r, _with(u, 0, u_of_T(1e10)), 1e-20),
-                 r"internal_energy\[0\].*outside the table", marks=bug(
-        "table mode silently clamps u above the table's T_max: a 1e10 K cell loses 90% of its energy in dt=1e-20 s")),
-    pytest.param("energy-below-table-T", lambda r, u: (r, _with(u, 0, u_of_T(1.0, 1.22)), 1e-20),
-                 r"internal_energy\[0\].*outside the table", marks=bug(
-        "table mode silently clamps u below the table's T_min: a 1 K cell gains 10x its energy in dt=1e-20 s")),
+    ("energy-above-table-T", lambda r, u: (r, _with(u, 0, u_of_T(1e10)), 1e-20),
+     r"internal_energy\[0\].*outside the table"),
+    ("energy-below-table-T", lambda r, u: (r, _with(u, 0, u_of_T(1.0, 1.22)), 1e-20),
+     r"internal_energy\[0\].*outside the table"),
 ]
 
 
@@ -150,7 +148,6 @@ def test_cooling_queries_reject(ctab, method, bad, match):
     unchanged(before, [rho, u])
 
 
-@bug("temperature()/cooling_time() clamp u outside the table's T range and report T = T_max / T_min")
 def test_cooling_temperature_outside_table_raises(ctab):
     tally("bad-input:Cooling queries (table)")
     rho = np.array([1e-24])
@@ -182,12 +179,9 @@ CONSTRUCTOR_CASES = [
     ("case-B-not-in-kwh96", dict(case="B"), r"case='B'"),
     pytest.param("gamma-string", dict(gamma="abc"), r"gamma", marks=bug(
         "gamma='abc' gives numpy's \"ufunc 'isfinite' not supported\" TypeError without naming gamma")),
-    pytest.param("floor-inf", dict(mode="table", table=CIE, bad_input="floor", density_floor=float("inf"),
-                                   energy_floor=1e12), r"density_floor", marks=bug(
-        "density_floor=inf is accepted (only > 0 is checked): floored cells get infinite density")),
-    pytest.param("single-z-table-other-redshift", dict(mode="table", table=CIE, redshift=3.0), r"redshift", marks=bug(
-        "a single-redshift table (cie, z = 0) is used at any redshift without the out_of_range policy, while "
-        "CoolingTable.interpolate(z=3) on the same table raises")),
+    ("floor-inf", dict(mode="table", table=CIE, bad_input="floor", density_floor=float("inf"), energy_floor=1e12),
+     r"density_floor"),
+    ("single-z-table-other-redshift", dict(mode="table", table=CIE, redshift=3.0), r"redshift"),
 ]
 
 
@@ -263,8 +257,6 @@ def test_cooling_network_solve_rejects(cnet, name, make, match):
     pytest.param(lambda v: v.astype(np.float32), id="species-float32"),
     pytest.param(lambda v: v.astype(object), id="species-object-dtype"),
 ])
-@bug("solve() writes internal_energy in place before it tries to write species in place: species given as lists "
-     "raise TypeError after u is already advanced (half-applied step); float32 species are silently truncated")
 def test_cooling_network_species_all_or_nothing(cnet, convert):
     """Either the whole state is advanced consistently, or an error is raised and nothing changes."""
     tally("bad-input:Cooling.solve (network)")
