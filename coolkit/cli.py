@@ -206,8 +206,12 @@ def curve(rate_set, case, uvb, redshift, n_H, X, shielding, T_range, fmt, output
       coolkit curve --uvb kwh96 --z 3 --nH 1e-3 --plot curve.png
       coolkit curve --uvb treecool:TREECOOL --shielding rahmati13 --nH 1e-1
     """
+    from pathlib import Path
+
     from .cooling_function import cooling_curve
 
+    if plot_path and not Path(plot_path).resolve().parent.is_dir():
+        raise click.BadParameter(f"directory of {plot_path!r} does not exist", param_hint="--plot")
     T = _parse_T_range(T_range)
     result = cooling_curve(T, n_H, redshift, rates=rate_set, uvb=uvb, X=X, case=case, shielding=shielding)
     columns = result.columns()

@@ -99,6 +99,10 @@ class Cooling:
             raise ValueError(f"mode={mode!r} is invalid; accepted: {', '.join(MODES)}")
         if bad_input not in BAD_INPUT:
             raise ValueError(f"bad_input={bad_input!r} is invalid; accepted: {', '.join(BAD_INPUT)}")
+        try:
+            gamma = float(gamma)
+        except (TypeError, ValueError):
+            raise ValueError(f"gamma={gamma!r} is not a number (accepted: a finite number > 1)") from None
         if not (np.isfinite(gamma) and gamma > 1.0):
             raise ValueError(f"gamma={gamma!r} must be a finite number > 1")
         self.redshift = _finite_scalar("redshift", redshift, lo=0.0)
@@ -258,10 +262,19 @@ class Cooling:
     def _user_heating(self, rho, u):
         """User heating per unit mass [erg g^-1 s^-1] at (rho, u) (CGS)."""
         total = np.zeros_like(u)
-        for hook, per_volume in ((self.heating, True), (self.specific_heating, False)):
+        for hook, per_volume, name in ((self.heating, True, "heating"), (self.specific_heating, False,
+                                                                          "specific_heating")):
             if hook is None:
                 continue
-            h = np.broadcast_to(np.asarray(hook(rho, u) if callable(hook) else hook, dtype=float), u.shape)
+            value = np.asarray(hook(rho, u) if callable(hook) else hook, dtype=float)
+            try:
+                h = np.broadcast_to(value, u.shape)
+            except ValueError:
+                raise ValueError(f"{name} hook returned shape {value.shape}; the cells have shape {u.shape}") from None
+            bad = ~np.isfinite(h)
+            if bad.any():
+                i = int(np.flatnonzero(bad.ravel())[0])
+                raise ValueError(f"{name}[{i}] = {float(h.ravel()[i])!r} is not finite")
             total = total + (h / rho if per_volume else h)
         return total
 

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
-from pathlib import Path
-
 import numpy as np
+
+from .atomic import atomic_path
 
 
 def _figure():
@@ -19,16 +17,12 @@ def _figure():
 
 
 def save_figure(fig, path) -> None:
-    """Save ``fig`` to ``path`` via a temporary file and a rename (never half-written)."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=f".{path.name}.", suffix=path.suffix or ".png")
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=130, bbox_inches="tight")
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    """Save ``fig`` to ``path`` as PNG via a temporary file and a rename (never half-written).
+
+    Raises ValueError if the target directory does not exist.
+    """
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=130, bbox_inches="tight")
 
 
 def plot_cooling_curve(curve, path, title: str = "", thin=None) -> None:

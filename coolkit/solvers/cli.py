@@ -7,14 +7,13 @@ The lead registers :data:`evolve` on the main group
 from __future__ import annotations
 
 import io
-import os
 import sys
-import tempfile
 
 import click
 import numpy as np
 
 from .. import constants
+from ..atomic import atomic_path
 from ..cli import _emit
 from ..cooling_function import CoolingCurve
 from ..equilibrium import solve_equilibrium
@@ -103,18 +102,6 @@ def _history(solver_name, network, mode, T0, nH, x0, z, times):
     return r.T, r.n_H, r.x
 
 
-def _atomic_write(path: str, write) -> None:
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".coolkit-", suffix=os.path.splitext(path)[1])
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-
-
 def _write_text(path: str, text: str) -> None:
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(text)
@@ -135,7 +122,8 @@ def _plot(path, cols, network, mode):
     a2.set_ylabel("fraction (H: of n_H, He: of n_He)")
     a2.legend(fontsize=8)
     fig.tight_layout()
-    _atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=120))
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=120)
     plt.close(fig)
 
 
@@ -193,6 +181,7 @@ def evolve(mode, T0, nH, rates, uvb, z, X, init, T_end, t_end, solver_name, samp
     else:
         buf = io.StringIO()
         _emit(rows, fmt, buf)
-        _atomic_write(output, lambda tmp: _write_text(tmp, buf.getvalue()))
+        with atomic_path(output) as tmp:
+            _write_text(tmp, buf.getvalue())
     if plot_path:
         _plot(plot_path, cols, network, mode)

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..cooling_function import LEADING_COLUMNS
 from ..rates.uvb import parse_uvb
-from .atomic import atomic_path
+from ..atomic import atomic_path
 from .recipe import parse_recipe
 from .table import CoolingTable
 

@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .atomic import atomic_path  # noqa: E402
+from ..atomic import atomic_path  # noqa: E402
 from .table import CoolingTable  # noqa: E402
 
 #: Curves per panel (densities, redshifts) and processes shown in the breakdown.

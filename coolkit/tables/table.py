@@ -21,7 +21,7 @@ import numpy as np
 from .. import __version__, constants, species
 from ..cooling_function import GAMMA_MONATOMIC
 from . import schema
-from .atomic import atomic_path
+from ..atomic import atomic_path
 from .interpolate import log_or_nan, stencil
 
 #: HDF5 filter settings for the data arrays (lossless; the checksum is over the values).

@@ -177,8 +177,7 @@ CONSTRUCTOR_CASES = [
     ("X-zero", dict(X=0.0), r"X .* = 0.0"),
     ("case-C", dict(case="C"), r"case='C'"),
     ("case-B-not-in-kwh96", dict(case="B"), r"case='B'"),
-    pytest.param("gamma-string", dict(gamma="abc"), r"gamma", marks=bug(
-        "gamma='abc' gives numpy's \"ufunc 'isfinite' not supported\" TypeError without naming gamma")),
+    ("gamma-string", dict(gamma="abc"), r"gamma"),
     ("floor-inf", dict(mode="table", table=CIE, bad_input="floor", density_floor=float("inf"), energy_floor=1e12),
      r"density_floor"),
     ("single-z-table-other-redshift", dict(mode="table", table=CIE, redshift=3.0), r"redshift"),
@@ -203,13 +202,9 @@ def test_cooling_finite_heating_hook_works():
 
 
 @pytest.mark.parametrize("hook,match", [
-    pytest.param(float("nan"), r"heating", id="nan", marks=bug(
-        "a heating hook giving NaN crashes the numba kernel with ZeroDivisionError instead of a ValueError naming "
-        "heating and the cell")),
-    pytest.param(lambda rho, u: np.ones(7), r"heating", id="wrong-shape", marks=bug(
-        "a heating hook of the wrong shape leaks numpy's broadcast error without naming heating")),
-    pytest.param(lambda rho, u: np.full(rho.shape, np.inf), r"heating", id="inf", marks=bug(
-        "an infinite heating hook is accepted (u becomes inf or the kernel divides by zero)")),
+    pytest.param(float("nan"), r"heating", id="nan"),
+    pytest.param(lambda rho, u: np.ones(7), r"heating", id="wrong-shape"),
+    pytest.param(lambda rho, u: np.full(rho.shape, np.inf), r"heating", id="inf"),
 ])
 def test_cooling_heating_hook_rejects(hook, match):
     tally("bad-input:Cooling heating hooks")
@@ -576,9 +571,7 @@ CLI_CASES = [
     ("curve-uvb-treecool-bad", ["curve", "--uvb", "treecool:{d}/TREECOOL_bad"], "line 1"),
     ("curve-format", ["curve", "--format", "xml"], "--format"),
     ("curve-output-dir-missing", ["curve", "-o", "{d}/no/dir/out.csv"], "out.csv"),
-    pytest.param("curve-plot-dir-missing", ["curve", "--plot", "{d}/no/dir/c.png"], "c.png", marks=bug(
-        "coolkit curve --plot into a missing directory dies with a FileNotFoundError traceback "
-        "(coolkit/plot.py save_figure)")),
+    ("curve-plot-dir-missing", ["curve", "--plot", "{d}/no/dir/c.png"], "c.png"),
     ("evolve-no-mode", ["evolve", "--T0", "1e6", "--nH", "1"], "--mode"),
     ("evolve-T0-nan", ["evolve", "--mode", "isochoric", "--T0", "nan", "--nH", "1"], "--T0"),
     ("evolve-T0-negative", ["evolve", "--mode", "isochoric", "--T0", "-5", "--nH", "1"], "--T0"),
@@ -594,8 +587,7 @@ CLI_CASES = [
     ("evolve-uvb-unknown", ["evolve", "--mode", "isochoric", "--T0", "1e6", "--nH", "1", "--uvb", "zz"], "zz"),
     pytest.param("evolve-output-dir-missing", ["evolve", "--mode", "isochoric", "--T0", "1e6", "--nH", "1",
                                                "--t-end", "1e10", "--samples", "3", "-o", "{d}/no/dir/e.csv"],
-                 "e.csv", marks=bug("coolkit evolve -o into a missing directory dies with a FileNotFoundError "
-                                    "traceback (coolkit/solvers/cli.py _atomic_write)")),
+                 "e.csv"),
     ("table-build-nothing", ["table", "build", "-o", "{d}/x.h5"], "exactly one"),
     ("table-build-both", ["table", "build", "{d}/recipe.toml", "--preset", "cie", "-o", "{d}/x.h5"], "exactly one"),
     ("table-build-no-output", ["table", "build", "--preset", "cie"], "--output"),
