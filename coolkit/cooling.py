@@ -86,7 +86,8 @@ class Cooling:
         they are replaced by ``density_floor`` / ``energy_floor`` (code units).
         NaN and inf always raise.
     density_floor, energy_floor : float
-        Floors used with ``bad_input="floor"``.
+        Floors used with ``bad_input="floor"`` (finite, > 0; in table mode they
+        must map inside the table, or the ``out_of_range`` policy applies).
     out_of_range : {"raise", "clip", "clip-and-warn"}
         Table mode: n_H or z outside the table.
     """

@@ -106,6 +106,6 @@ except ValueError as err:
     print("bad input raises ValueError:", err)
 print("the arrays are untouched after the error:", bool(bad[0] == u[0]))
 floored = Cooling(mode="table", table=table, units=units, bad_input="floor",
-                  density_floor=1e-10, energy_floor=1e-6 * u[0])
+                  density_floor=1e-10, energy_floor=1e-3 * u[0])  # ~1e3 K: inside the table
 floored.solve(rho, bad, dt)
 print("with bad_input='floor' the cell is reset to the energy floor and advanced:", f"{bad[2]:.3e}")
