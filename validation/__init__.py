@@ -16,14 +16,12 @@ For each problem and solver it writes ``out/<problem>_<solver>.json``
 (metrics, parameters, coolkit version), ``out/<problem>_<solver>.csv``
 (final profile columns ``x,rho,v,p,u`` and ``T`` for cooling runs),
 ``out/<problem>_<solver>.png`` (comparison with the reference) and finally
-``out/report.md`` with every metric and plot. Problems that need
-``coolkit.Cooling`` are recorded as skipped when it is unavailable. The
-return value maps ``"<problem>_<solver>"`` to its record.
+``out/report.md`` with every metric and plot. The return value maps ``"<problem>_<solver>"`` to its record.
 """
 
 from types import SimpleNamespace
 
-from . import cooling_box, pancake, sedov, sod
+from . import cooling_box, cooling_shock, pancake, sedov, sod, thermal_instability
 from .runner import run
 
 #: Problem name -> object exposing ``simulate(solver, N) -> dict``.
@@ -33,6 +31,8 @@ PROBLEM_MODULES = {
     "cooling_box": cooling_box,
     "pancake": pancake,
     "pancake_cooling": SimpleNamespace(simulate=pancake.simulate_cooling),
+    "thermal_instability": thermal_instability,
+    "cooling_shock": cooling_shock,
 }
 
 #: Problem names accepted by :func:`run`, in report order.

@@ -10,19 +10,6 @@ from coolkit.hydro.sph import SPHSolver
 SOLVERS = ("grid", "sph")
 
 
-class ProblemUnavailable(RuntimeError):
-    """Raised when a problem cannot run here (e.g. ``coolkit.Cooling`` missing)."""
-
-
-def require_cooling():
-    """Return ``coolkit.Cooling`` or raise :class:`ProblemUnavailable`."""
-    try:
-        from coolkit import Cooling
-    except ImportError as exc:
-        raise ProblemUnavailable(f"coolkit.Cooling is not available ({exc})") from exc
-    return Cooling
-
-
 def piecewise_sph(x0, x1, x_d, left, right, n_per_length, gamma, **kw):
     """SPH particles for a two-state tube on ``[x0, x1]`` split at ``x_d``.
 

@@ -3,9 +3,14 @@
 A uniform box at rest (no hydrodynamic evolution) cools at fixed density;
 the hydro solver's operator-split ``CoolingSource`` must reproduce the
 reference integration of ``du/dt = -u / t_cool(rho, u)`` (scipy Radau,
-rtol 1e-8, with the species from ``coolkit.Cooling.equilibrium_species`` at
-each evaluation, i.e. equilibrium chemistry), for hydro steps
-``dt = 0.1, 1, 10, 100 t_cool``. Needs ``coolkit.Cooling``.
+rtol 1e-8, with ``t_cool`` from ``Cooling.cooling_time`` of the same
+equilibrium table, so the check isolates the exact integration and the
+operator splitting), for hydro steps
+``dt = 0.1, 1, 10, 100 t_cool``. The box is 1 Mpc long, so that sound
+crosses it in far longer than the run (``L / c ~ 3e3 t_cool``): the
+hydro step never exceeds the CFL limit, even at ``dt = 100 t_cool``, and the
+uniform state stays uniform (a 1 cm box would let round-off velocities
+scramble the SPH lattice over such steps).
 """
 
 from __future__ import annotations
@@ -13,12 +18,11 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from coolkit.constants import k_B, m_H
+from coolkit import Cooling
+from coolkit.constants import Mpc, k_B, m_H
 from coolkit.hydro.cooling_source import CoolingSource
 from coolkit.hydro.grid import GridSolver
 from coolkit.hydro.sph import SPHSolver
-
-from .common import require_cooling
 
 GAMMA = 5.0 / 3.0
 N_H = 1.0                  # cm^-3
@@ -27,10 +31,10 @@ T0 = 1e6                   # K
 MU_IONIZED = 4.0 / (3.0 + 5.0 * X_H)   # fully ionised H + He, in m_H
 DT_FACTORS = (0.1, 1.0, 10.0, 100.0)
 N_T_COOL = 3.0             # run for this many initial cooling times
+BOX = Mpc                  # cm
 
 
 def simulate(solver, N=None):
-    Cooling = require_cooling()
     from coolkit.tables import default_table_path
 
     # equilibrium cooling from the default CIE table (KWH96 rates, X = 0.76), exact integration
@@ -50,11 +54,11 @@ def simulate(solver, N=None):
     for f in DT_FACTORS:
         src = CoolingSource(cooling)
         if solver == "grid":
-            sim = GridSolver(0.0, 1.0, np.full(n, rho), 0.0, np.full(n, (GAMMA - 1) * rho * u0),
+            sim = GridSolver(0.0, BOX, np.full(n, rho), 0.0, np.full(n, (GAMMA - 1) * rho * u0),
                              gamma=GAMMA, boundary="periodic", sources=[src])
         else:
-            sim = SPHSolver((np.arange(n) + 0.5) / n, rho / n, 0.0, u0, gamma=GAMMA,
-                            box=(0.0, 1.0), boundary="periodic", sources=[src])
+            sim = SPHSolver((np.arange(n) + 0.5) / n * BOX, rho * BOX / n, 0.0, u0, gamma=GAMMA,
+                            box=(0.0, BOX), boundary="periodic", sources=[src])
         dt = f * tc
         while sim.t < t_end * (1 - 1e-12):
             sim.step(min(dt, t_end - sim.t))

@@ -11,14 +11,21 @@ Metrics: before the caustic (z = 3) density and velocity against the
 Lagrangian solution (:class:`coolkit.hydro.zeldovich.ZeldovichPancake`) and
 the entropy ``p/rho^gamma`` against its initial value; the same grid run in
 two length units; after the caustic (z = 0) the accretion-shock positions
-of SPH and grid. The "cooling" variant adds ``coolkit.Cooling`` with a UV
-background and reports the central temperature.
+of SPH and grid (from the velocity jump) and the "entropy front", the
+outermost gas heated far above the infalling entropy: SPH's lies outside
+its shock (artificial conductivity and kernel-width viscous heating of the
+cold, hypersonic inflow), the grid's on it. The "cooling" variant adds
+``coolkit.Cooling`` (network mode, KWH96 rates and UV background) and
+reports the central temperature and the cooled central layer; its entropy
+is not conserved (photo-heating), so only the pre-caustic dynamics are
+compared with the Lagrangian solution.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from coolkit import Cooling
 from coolkit.constants import G, Mpc, k_B, kpc, m_H
 from coolkit.hydro.cooling_source import CoolingSource
 from coolkit.hydro.frames import ExpansionSource, SupercomovingEdS, Units
@@ -27,7 +34,7 @@ from coolkit.hydro.grid import GridSolver
 from coolkit.hydro.sph import SPHSolver
 from coolkit.hydro.zeldovich import ZeldovichPancake
 
-from .common import profile, require_cooling
+from .common import profile
 
 GAMMA = 5.0 / 3.0
 HUBBLE_h = 0.5                       # Bryan et al. 1995
@@ -37,7 +44,11 @@ Z_PRE, Z_FINAL = 3.0, 0.0
 X_H = 0.76
 MU_NEUTRAL = 1.0 / (X_H + (1.0 - X_H) / 4.0)   # neutral H + He, in m_H
 H0_CGS = 100.0e5 * HUBBLE_h / Mpc              # s^-1
-DEFAULT_N = 256
+#: Default resolution per solver and variant (SPH steps grow with the central density it
+#: resolves; with cooling the central layer collapses to ~1e4 rho_bar, hence 128 there).
+DEFAULT_N = {("grid", False): 256, ("sph", False): 256, ("grid", True): 256, ("sph", True): 128}
+#: Temperature below which gas inside the shocks counts as the cooled central layer [K].
+T_COOLED = 1e5
 #: Dual-energy threshold of the grid (Bryan et al. 1995, section 3.3).
 DUAL_ENERGY = 1e-3
 #: UV background passed to coolkit.Cooling for the cooling variant.
@@ -77,8 +88,10 @@ def make(solver, N, length="Mpc", cooling=None):
         q = -0.5 * box + (np.arange(N) + 0.5) * box / N
         x, rho, v = zel.lagrangian(q, a_i)
         u = _u_code(T_INIT * rho ** (GAMMA - 1.0), U, a_i)
+        # with cooling the central layer is an unresolved isothermal sheet: keep the raw
+        # approach speed in the viscosity (see SPHSolver._viscous_w)
         sim = SPHSolver(x, box / N, a_i * v, u, gamma=GAMMA, box=(-0.5 * box, 0.5 * box),
-                        boundary="periodic", sources=sources, t=tau_i)
+                        boundary="periodic", sources=sources, reconstruct=cooling is None, t=tau_i)
     return sim, frame, zel
 
 
@@ -99,15 +112,39 @@ def precaustic_errors(sim, frame, zel, K0):
             "entropy_max_rel": float(np.max(np.abs(entropy(sim) / K0 - 1.0)))}
 
 
-def shock_position(sim, K0):
-    """Half the distance between the outermost elements whose entropy exceeds
-    ``sqrt(K0 K_max)`` (the accretion shocks raise K by many decades, far more
-    than any spurious pre-shock heating)."""
+def shock_position(sim):
+    """Mean distance of the two accretion shocks from the centre, from the velocity jump.
+
+    On each side, walking outwards from ``x = 0``, the shock is where the
+    infall speed first reaches half its maximum on that side (linear
+    interpolation between elements): the infall stops at the shock, whatever
+    the pre-shock entropy.
+    """
+    x, v = np.asarray(sim.x), np.asarray(sim.v)
+    sides = []
+    for sign in (1.0, -1.0):
+        m = sign * x > 0
+        r, infall = sign * x[m], -sign * v[m]
+        order = np.argsort(r)
+        r, infall = r[order], infall[order]
+        k = int(np.argmax(infall >= 0.5 * infall.max()))
+        if k == 0:
+            sides.append(r[0])
+            continue
+        f = (0.5 * infall.max() - infall[k - 1]) / (infall[k] - infall[k - 1])
+        sides.append(r[k - 1] + f * (r[k] - r[k - 1]))
+    return float(np.mean(sides))
+
+
+def entropy_front(sim):
+    """Mean distance from the centre of the outermost elements whose entropy exceeds
+    ``sqrt(K_out K_max)``, ``K_out`` the median entropy of the outer fifth of the
+    box (the least perturbed gas). Outside :func:`shock_position` it measures
+    pre-shock heating (an entropy precursor)."""
     x = np.asarray(sim.x)
     K = entropy(sim)
-    hot = K > np.sqrt(K0 * K.max())
-    if not hot.any():
-        return float("nan")
+    K_out = np.median(K[np.abs(x) > 0.8 * np.abs(x).max()])
+    hot = K > np.sqrt(K_out * K.max())
     return float(0.5 * (x[hot].max() - x[hot].min()))
 
 
@@ -120,15 +157,17 @@ def temperature(sim, frame):
 
 def simulate(solver, N=None, with_cooling=False):
     """Adiabatic (default) or cooling pancake; returns the result dict."""
-    N = DEFAULT_N if N is None else int(N)
+    N = DEFAULT_N[(solver, with_cooling)] if N is None else int(N)
     cooling = None
     if with_cooling:
-        Cooling = require_cooling()
         cooling = Cooling(rates="kwh96", uvb=UVB, redshift=Z_INIT, X=X_H, mode="network")
     sim, frame, zel = make(solver, N, cooling=cooling)
     K0 = float(np.median(entropy(sim)))
     sim.evolve(frame.tau(1.0 / (1.0 + Z_PRE)))
-    metrics = {"precaustic": precaustic_errors(sim, frame, zel, K0)}
+    pre_err = precaustic_errors(sim, frame, zel, K0)
+    if with_cooling:   # photo-heating changes the entropy: only the dynamics have an exact answer
+        pre_err.pop("entropy_max_rel")
+    metrics = {"precaustic": pre_err}
     pre = profile(sim)
     if solver == "grid" and not with_cooling:
         alt, alt_frame, _ = make(solver, N, length="kpc")
@@ -139,12 +178,13 @@ def simulate(solver, N=None, with_cooling=False):
             "v_max_rel_diff": float(np.max(np.abs(alt.v / scale - sim.v)) / np.max(np.abs(sim.v))),
             "T_max_rel_diff": float(np.max(np.abs(temperature(alt, alt_frame) / temperature(sim, frame) - 1.0)))}
     sim.evolve(frame.tau(1.0 / (1.0 + Z_FINAL)))
-    metrics["postcaustic"] = {"z": Z_FINAL, "shock_position_Mpc_h": shock_position(sim, K0),
-                              "rho_max": float(np.max(sim.rho))}
+    metrics["postcaustic"] = {"z": Z_FINAL, "shock_position_Mpc_h": shock_position(sim),
+                              "entropy_front_Mpc_h": entropy_front(sim), "rho_max": float(np.max(sim.rho)),
+                              "steps": sim.n_steps}
     prof = profile(sim)
     if with_cooling:
-        T = sim.sources[-1].temperature(sim.fluid(), sim.t)
-        metrics["postcaustic"]["T_centre_K"] = float(T[np.argmin(np.abs(np.asarray(sim.x)))])
+        T = np.asarray(sim.sources[-1].temperature(sim.fluid(), sim.t))
+        metrics["postcaustic"].update(cooled_layer(sim, T))
     else:
         T = temperature(sim, frame)
     prof["T"] = T
@@ -156,6 +196,19 @@ def simulate(solver, N=None, with_cooling=False):
         params["uvb"] = UVB
     return {"metrics": metrics, "parameters": params, "profile": prof,
             "plot": lambda fig: _plot(fig, pre, prof, zel, frame)}
+
+
+def cooled_layer(sim, T):
+    """Central temperature, and the half-width and mass fraction of the gas inside the
+    shocks that has cooled below ``T_COOLED`` (the cooled central layer)."""
+    f = sim.fluid()
+    x, m = np.asarray(f.x), np.asarray(f.mass)
+    xs = shock_position(sim)
+    inside = np.abs(x) < xs
+    cold = inside & (T < T_COOLED)
+    return {"T_centre_K": float(T[np.argmin(np.abs(x))]),
+            "cooled_half_width_Mpc_h": float(np.abs(x[cold]).max()) if cold.any() else 0.0,
+            "cooled_mass_fraction_inside_shocks": float(m[cold].sum() / m[inside].sum())}
 
 
 def _plot(fig, pre, post, zel, frame):

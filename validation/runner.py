@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .common import SOLVERS, ProblemUnavailable
+from .common import SOLVERS
 
 
 def _atomic_write(path: Path, write):
@@ -86,9 +86,6 @@ def _report(out: Path, results: dict, version: str):
     lines = ["# coolkit validation report", "", f"coolkit version: `{version}`", ""]
     for name, rec in results.items():
         lines += [f"## {name}", ""]
-        if rec.get("status") != "ok":
-            lines += [f"status: **{rec.get('status')}**", ""]
-            continue
         lines += [f"runtime: {rec['runtime_s']:.1f} s", "", "| metric | value |", "| --- | --- |"]
         for k, v in _flatten(rec["metrics"]).items():
             val = f"{v:.4g}" if isinstance(v, float) else str(v)
@@ -124,14 +121,7 @@ def run(problems=("all",), solver="both", N=None, out="validation-report") -> di
         for s in solvers:
             key = f"{name}_{s}"
             t0 = time.perf_counter()
-            try:
-                res = mod.simulate(s, N)
-            except ProblemUnavailable as exc:
-                results[key] = {"status": f"skipped: {exc}"}
-                _write_json(out / f"{key}.json", {"problem": name, "solver": s,
-                                                   "status": results[key]["status"],
-                                                   "coolkit_version": __version__})
-                continue
+            res = mod.simulate(s, N)
             rec = {"status": "ok", "problem": name, "solver": s, "coolkit_version": __version__,
                    "runtime_s": time.perf_counter() - t0, "metrics": res["metrics"],
                    "parameters": res["parameters"]}

@@ -22,7 +22,8 @@ GAMMA = 1.4
 E, RHO0, P0 = 1.0, 1.0, 1e-5
 LENGTH = 1.2
 TIMES = (0.25, 0.5, 0.75, 1.0)
-DEFAULT_N = 400
+#: Default resolution per solver (SPH cost grows as N^2: steps and particles).
+DEFAULT_N = {"grid": 400, "sph": 200}
 
 EXACT = PlanarSedov(GAMMA)
 
@@ -56,7 +57,7 @@ def make(solver, N):
 
 def simulate(solver, N=None):
     """Run the blast and measure the shock position at :data:`TIMES`."""
-    N = DEFAULT_N if N is None else int(N)
+    N = DEFAULT_N[solver] if N is None else int(N)
     sim = make(solver, N)
     rows = []
     for t in TIMES:

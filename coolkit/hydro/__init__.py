@@ -3,9 +3,11 @@
 Modules, one job each: :mod:`.euler` (variables, fluxes), :mod:`.riemann`
 (exact solver, Toro ch. 4), :mod:`.hllc`, :mod:`.limiters`, :mod:`.grid`
 (MUSCL-Hancock/HLLC and Richtmyer Lax-Wendroff), :mod:`.kernel`,
-:mod:`.neighbours`, :mod:`.sph`, :mod:`.fluid` (source-term protocol),
+:mod:`.neighbours`, :mod:`.sph`, :mod:`.viscosity_switch` (Cullen-Dehnen,
+Morris-Monaghan), :mod:`.fluid` (source-term protocol),
 :mod:`.gravity` (planar self-gravity), :mod:`.cooling_source` (operator-split
-cooling through ``coolkit.Cooling``), :mod:`.frames` (code units,
+cooling through ``coolkit.Cooling``), :mod:`.conduction` (Spitzer, optionally
+saturated, grid only), :mod:`.frames` (code units,
 supercomoving EdS), :mod:`.sedov`, :mod:`.zeldovich`, :mod:`.field`
 (thermal-instability growth rates), :mod:`.analytic_cooling`.
 """

@@ -20,6 +20,11 @@ wavelengths short enough that sound crosses them faster than the gas cools
 unstable when ``(dL/dT)_p = L_T - (rho0/T0) L_rho < 0`` (Field's isobaric
 criterion). Derivatives are computed here by central differences of the
 supplied function.
+
+The eigenvector of a real root ``n`` follows from the continuity and
+momentum equations alone: ``delta rho = eps rho0 cos(kx)`` requires
+``delta v = -(n eps / k) sin(kx)`` and ``delta p = -(n^2 rho0 eps / k^2)
+cos(kx)`` (the energy equation is then satisfied because ``n`` is a root).
 """
 
 from __future__ import annotations
@@ -99,3 +104,13 @@ def loss_from_cooling(cooling, gamma=5.0 / 3.0, mu=0.6):
         t = cooling.cooling_time(np.atleast_1d(float(rho)), np.atleast_1d(u))
         return float(u / np.asarray(t).ravel()[0])
     return L
+
+
+def condensation_mode(n, k, rho0, eps):
+    """Amplitudes ``(drho, dv, dp)`` of the growing mode ``exp(n t)`` for ``drho = eps rho0 cos(kx)``.
+
+    ``delta v = dv sin(kx)``, ``delta p = dp cos(kx)``, from the linearised
+    continuity and momentum equations (module docstring).
+    """
+    n, k, rho0 = float(n), positive("k", k), positive("rho0", rho0)
+    return eps * rho0, -n * eps / k, -n * n * rho0 * eps / (k * k)

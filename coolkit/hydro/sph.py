@@ -16,10 +16,9 @@ Katz 1989, ApJS 70, 419):
   approaching pairs, ``w_ij = v_ij . x_hat_ij < 0``, signal speed
   ``v_sig = c_i + c_j - beta w_ij`` (Monaghan 1997, J. Comput. Phys. 136,
   298, section 4), ``alpha_ij = (alpha_i + alpha_j)/2``, ``rho_ij`` the mean;
-* viscosity switch, ``d alpha_i/dt = -(alpha_i - alpha_min) l c_i / h_i +
-  max(-div v_i, 0) (alpha_max - alpha_i)`` (Morris & Monaghan 1997, J.
-  Comput. Phys. 136, 41, eq. 10, with the ``(alpha_max - alpha)`` source
-  factor of Rosswog et al. 2000, A&A 360, 171), integrated implicitly;
+* viscosity switch (:mod:`coolkit.hydro.viscosity_switch`): Cullen & Dehnen
+  (2010, MNRAS 408, 669), driven by ``d(div v)/dt``, by default; Morris &
+  Monaghan (1997, J. Comput. Phys. 136, 41) selectable;
 * optional artificial conductivity ``du_i/dt += sum_j m_j alpha_u v_sig^u
   (u_i - u_j)/rho_ij W'_ij`` with ``v_sig^u = sqrt(|P_i - P_j|/rho_ij)``
   (Price 2008, J. Comput. Phys. 227, 10040, eqs. 28-30);
@@ -40,6 +39,8 @@ from . import kernel
 from .checks import choice, in_range, positive, positive_array
 from .fluid import Fluid, apply_sources, sources_max_dt
 from .neighbours import gather_pairs, symmetric_pairs
+from .viscosity_switch import (DEFAULT_ALPHA_MIN, DEFAULT_DECAY, SWITCHES, cd_limiter, cullen_dehnen,
+                               morris_monaghan)
 
 BOUNDARIES = ("periodic", "reflecting")
 _H_RTOL = 1e-6       # Newton tolerance on h
@@ -63,14 +64,21 @@ class SPHSolver:
     eta : float
         ``h = eta m / rho``; 1.2 gives about 5 neighbours within 2 h in 1D
         (Price 2012, section 2.5).
-    alpha_max, alpha_min : float
-        Viscosity coefficient bounds; without the switch ``alpha = alpha_max``.
-    switch : bool
-        Use the Morris & Monaghan (1997) time-dependent alpha.
-    decay : float
-        Dimensionless decay rate ``l`` of the switch (0.1-0.2 in M&M 1997).
+    alpha_max : float
+        Largest viscosity coefficient; with ``switch="off"`` ``alpha = alpha_max``.
+    alpha_min : float, optional
+        Floor of alpha; default 0 for Cullen-Dehnen, 0.1 for Morris-Monaghan.
+    switch : {"cullen-dehnen", "morris-monaghan", "off"}
+        Time-dependent alpha (:mod:`coolkit.hydro.viscosity_switch`).
+    decay : float, optional
+        Dimensionless decay constant ``l`` of the switch; default 0.05
+        (Cullen & Dehnen 2010, eq. 16) or 0.1 (Morris & Monaghan 1997).
     beta : float
         Signal-speed coefficient of the viscosity.
+    reconstruct : bool
+        Feed the viscosity the approach speed of slope-limited, linearly
+        reconstructed velocities (:meth:`_viscous_w`), so that smooth
+        compression is not heated; False uses the raw ``v_ij . x_hat_ij``.
     conductivity : float
         ``alpha_u`` of the artificial conductivity (0 switches it off).
     cfl : float
@@ -84,8 +92,8 @@ class SPHSolver:
     """
 
     def __init__(self, x, mass, v, u, gamma=1.4, box=(0.0, 1.0), boundary="periodic",
-                 eta=1.2, alpha_max=1.0, alpha_min=0.1, switch=True, decay=0.1, beta=3.0,
-                 conductivity=1.0, cfl=0.3, sources=(), scalars=None, t=0.0):
+                 eta=1.2, alpha_max=1.0, alpha_min=None, switch="cullen-dehnen", decay=None, beta=3.0,
+                 reconstruct=True, conductivity=1.0, cfl=0.3, sources=(), scalars=None, t=0.0):
         self.gamma = in_range("gamma", gamma, 1.0, np.inf, lo_open=True, hi_open=True)
         if not box[1] > box[0]:
             raise ValueError(f"box = {box!r} must have box[1] > box[0]")
@@ -93,10 +101,12 @@ class SPHSolver:
         self.boundary = choice("boundary", boundary, BOUNDARIES)
         self.eta = positive("eta", eta)
         self.alpha_max = in_range("alpha_max", alpha_max, 0.0, np.inf)
-        self.alpha_min = in_range("alpha_min", alpha_min, 0.0, self.alpha_max)
-        self.switch = bool(switch)
-        self.decay = positive("decay", decay)
+        self.switch = choice("switch", switch, SWITCHES)
+        self.alpha_min = in_range("alpha_min", DEFAULT_ALPHA_MIN[switch] if alpha_min is None else alpha_min,
+                                  0.0, self.alpha_max)
+        self.decay = positive("decay", DEFAULT_DECAY[switch] if decay is None else decay)
         self.beta = in_range("beta", beta, 0.0, np.inf)
+        self.reconstruct = bool(reconstruct)
         self.conductivity = in_range("conductivity", conductivity, 0.0, np.inf)
         self.cfl = in_range("cfl", cfl, 0.0, 1.0, lo_open=True)
         x = np.asarray(x, dtype=float)
@@ -109,7 +119,8 @@ class SPHSolver:
         self.u = positive_array("u", np.broadcast_to(u, x.shape))[order].copy()
         self.scalars = {k: np.array(np.broadcast_to(val, x.shape), dtype=float)[order]
                         for k, val in (scalars or {}).items()}
-        self.alpha = np.full(x.shape, self.alpha_max)
+        # CD10 raises alpha within one step where needed, so it starts at the floor
+        self.alpha = np.full(x.shape, self.alpha_min if self.switch == "cullen-dehnen" else self.alpha_max)
         self.sources = list(sources)
         self.t = float(t)
         self.n_steps = 0
@@ -188,11 +199,11 @@ class SPHSolver:
         vij = self.v[i] - v_ext[j]
         w = vij * e
         rho_ij = 0.5 * (self.rho[i] + self.rho[jj])
-        approaching = w < 0.0
-        vsig = c[i] + c[jj] - self.beta * np.minimum(w, 0.0)
-        Pi = np.where(approaching, -0.5 * (self.alpha[i] + self.alpha[jj]) * vsig * w / (2.0 * rho_ij), 0.0)
-        Pi_i = P / self.rho**2
         mj = self.mass[jj]
+        w_visc = self._viscous_w(i, jj, dx, dWi, vij, w, mj) if self.reconstruct else np.minimum(w, 0.0)
+        vsig = c[i] + c[jj] - self.beta * w_visc
+        Pi = -0.5 * (self.alpha[i] + self.alpha[jj]) * vsig * w_visc / (2.0 * rho_ij)
+        Pi_i = P / self.rho**2
         self.acc = -np.bincount(i, mj * (Pi_i[i] + Pi_i[jj] + Pi) * gW, minlength=n)
         dudt = np.bincount(i, mj * (Pi_i[i] + 0.5 * Pi) * vij * gW, minlength=n)
         if self.conductivity > 0.0:
@@ -201,10 +212,53 @@ class SPHSolver:
                                 / rho_ij * 0.5 * (dWi + kernel.dW_dr(dx, self.h[jj])), minlength=n)
         self.dudt = dudt
         self.div_v = -np.bincount(i, mj * vij * dWi * e, minlength=n) / self.rho
-        vsig_max = np.zeros(n)
-        np.maximum.at(vsig_max, i, vsig)
+        vsig_max = np.zeros(n)   # time step from the raw approach speed (Monaghan 1997, section 5)
+        np.maximum.at(vsig_max, i, c[i] + c[jj] - self.beta * np.minimum(w, 0.0))
         self._vsig = np.maximum(vsig_max, 2.0 * c)
         self.c = c
+        if self.switch == "cullen-dehnen":
+            self._cd_terms(i, jj, dx, w, c, mj)
+
+    def _viscous_w(self, i, jj, dx, dWi, vij, w, mj):
+        """Approach speed seen by the viscosity, from slope-limited reconstructed velocities.
+
+        Each particle's velocity is extrapolated linearly to the pair midpoint,
+        ``v_i - phi_ij (dv/dx)_i x_ij / 2`` and ``v_j + phi_ij (dv/dx)_j x_ij / 2``
+        (Rosswog 2015, MNRAS 448, 3628, section 2.3; Frontiere, Raskin & Owen
+        2017, J. Comput. Phys. 332, 160, section 3.2), with the van Leer limiter
+        ``phi_ij = max(0, min(1, 4 r/(1 + r)^2))``, ``r = (dv/dx)_i/(dv/dx)_j``
+        (van Leer 1974, J. Comput. Phys. 14, 361). The gradient is the
+        linearly exact 1D estimate ``sum_j m_j v_ij W'_ij e_ij / sum_j m_j x_ij
+        W'_ij e_ij`` (the 1D case of the renormalised gradient, Price 2012, J.
+        Comput. Phys. 231, 759, section 2.3). A linear velocity field gives
+        zero, so smooth compression is not viscously heated; at a shock the
+        slopes disagree, ``phi -> 0`` and the raw approach speed is used.
+        Limitation: a cooled layer thinner than the kernel (an unresolved
+        isothermal sheet) is no longer held up by viscous heating and
+        collapses onto a few particles, where the cubic-spline pressure force
+        vanishes; use ``reconstruct=False`` there. The
+        result is clipped to ``[w_ij, 0]``: reconstruction only removes
+        dissipation, and heating stays non-negative.
+        """
+        n = self.x.size
+        e = np.sign(dx)
+        grad = np.bincount(i, mj * vij * dWi * e, minlength=n) / np.bincount(i, mj * dx * dWi * e, minlength=n)
+        gi, gj = grad[i], grad[jj]
+        prod = gi * gj      # 4 r/(1 + r)^2 = 4 gi gj/(gi + gj)^2 <= 1, zero unless the slopes agree in sign
+        phi = np.where(prod > 0.0, 4.0 * prod / np.where(prod > 0.0, (gi + gj) ** 2, 1.0), 0.0)
+        w_rec = w - 0.5 * phi * (gi + gj) * np.abs(dx)
+        return np.where(w < 0.0, np.clip(w_rec, w, 0.0), 0.0)
+
+    def _cd_terms(self, i, jj, dx, w, c, mj):
+        """CD10 signal speed (pairs inside i's support) and the 1D limiter ``xi``."""
+        n = self.x.size
+        inside = np.abs(dx) < kernel.SUPPORT * self.h[i]
+        vs = np.zeros(n)
+        np.maximum.at(vs, i[inside], 0.5 * (c[i] + c[jj])[inside] - np.minimum(w[inside], 0.0))
+        self._vsig_cd = np.maximum(vs, c)
+        mW = mj * kernel.W(dx, self.h[i])
+        R = np.bincount(i, mW * np.sign(self.div_v[jj]), minlength=n) / np.bincount(i, mW, minlength=n)
+        self._xi = cd_limiter(self.div_v, R)
 
     # ---- state ----------------------------------------------------------------
     @property
@@ -233,13 +287,14 @@ class SPHSolver:
         return dt
 
     # ---- time stepping --------------------------------------------------------
-    def _update_alpha(self, dt):
-        if not self.switch:
-            return
-        inv_tau = self.decay * self.c / self.h
-        S = np.maximum(-self.div_v, 0.0)
-        self.alpha = (self.alpha + dt * (inv_tau * self.alpha_min + S * self.alpha_max)) / (
-            1.0 + dt * (inv_tau + S))
+    def _update_alpha(self, dt, div_v_old):
+        if self.switch == "morris-monaghan":
+            self.alpha = morris_monaghan(self.alpha, dt, self.div_v, self.c, self.h, self.alpha_min,
+                                         self.alpha_max, self.decay)
+        elif self.switch == "cullen-dehnen":
+            ddiv = (self.div_v - div_v_old) / dt
+            self.alpha = cullen_dehnen(self.alpha, dt, ddiv, self._vsig_cd, kernel.SUPPORT * self.h, self._xi,
+                                       self.alpha_min, self.alpha_max, self.decay)
 
     def step(self, dt=None):
         """One kick-drift-kick step (``dt`` defaults to :meth:`max_dt`); returns dt."""
@@ -254,12 +309,13 @@ class SPHSolver:
         self.v = v_half + 0.5 * dt * self.acc      # predicted, for the viscosity
         self.u = u_half + 0.5 * dt * self.dudt
         self._wrap_state(v_half, u_half)
+        div_v_old = self.div_v
         self._forces()
         self.v = self._v_half + 0.5 * dt * self.acc
         self.u = self._u_half + 0.5 * dt * self.dudt
         if np.any(self.u <= 0):
             raise FloatingPointError(f"negative internal energy at t = {self.t + dt:g}; lower cfl")
-        self._update_alpha(dt)
+        self._update_alpha(dt, div_v_old)
         if self.sources:
             apply_sources(self.sources, self.fluid(), self.t + 0.5 * dt, 0.5 * dt)
         self.t += dt
@@ -280,7 +336,7 @@ class SPHSolver:
                 arr[flip] *= -1.0
         order = np.argsort(self.x, kind="stable")
         if np.any(order != np.arange(n)):
-            for name in ("x", "mass", "v", "u", "alpha", "h", "acc", "dudt", "_v_half", "_u_half"):
+            for name in ("x", "mass", "v", "u", "alpha", "h", "acc", "dudt", "div_v", "_v_half", "_u_half"):
                 setattr(self, name, getattr(self, name)[order])
             for k in self.scalars:
                 self.scalars[k] = self.scalars[k][order]

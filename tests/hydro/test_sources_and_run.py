@@ -52,6 +52,21 @@ def test_run_writes_outputs(validation, tmp_path):
 
 
 def test_cooling_problems_use_coolkit_cooling(validation, tmp_path):
-    res = validation.run(["cooling_box"], solver="grid", N=8, out=tmp_path)
-    assert res["cooling_box_grid"]["status"] == "ok"
-    assert res["cooling_box_grid"]["metrics"]["max_rel_error"] < 1e-2
+    res = validation.run(["cooling_box"], solver="both", N=8, out=tmp_path)
+    # exact (Townsend) integration split around the hydro step matches Radau to < 1e-3
+    # for every dt/t_cool from 0.1 to 100 (measured: 1.3e-6 grid, 8e-5 SPH)
+    for s in ("grid", "sph"):
+        assert res[f"cooling_box_{s}"]["status"] == "ok"
+        assert res[f"cooling_box_{s}"]["metrics"]["max_rel_error"] < 1e-3
+
+
+def test_pancake_with_network_cooling_runs(validation, tmp_path):
+    res = validation.run(["pancake_cooling"], solver="grid", N=32, out=tmp_path)
+    m = res["pancake_cooling_grid"]["metrics"]
+    # the gas dynamics before the caustic are still Zel'dovich's (pressure of the 2e4 K
+    # photo-heated gas is negligible at z = 3): density within 3% at 32 cells
+    assert m["precaustic"]["rho_max_rel"] < 0.03
+    # photo-heated (> 5e3 K everywhere) and the shocks at +-2-3 h^-1 Mpc at z = 0
+    T = np.loadtxt(tmp_path / "pancake_cooling_grid.csv", delimiter=",", skiprows=1)[:, -1]
+    assert T.min() > 5e3
+    assert 1.5 < m["postcaustic"]["shock_position_Mpc_h"] < 4.0

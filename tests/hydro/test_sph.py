@@ -53,12 +53,16 @@ def test_uniform_lattice_density_exact(boundary):
     assert np.allclose(s.acc, 0.0, atol=1e-8)
 
 
-def test_conservation_periodic():
+def _random_periodic(cfl):
     rng = np.random.default_rng(2)
     N = 200
     x = np.sort((np.arange(N) + 0.5 + 0.2 * (rng.random(N) - 0.5)) / N)
-    s = SPHSolver(x, 1.0 / N, 0.3 * np.sin(2 * np.pi * x), 1.0 + 0.2 * rng.random(N),
-                  gamma=5 / 3, box=(0, 1), boundary="periodic")
+    return SPHSolver(x, 1.0 / N, 0.3 * np.sin(2 * np.pi * x), 1.0 + 0.2 * rng.random(N),
+                     gamma=5 / 3, box=(0, 1), boundary="periodic", cfl=cfl)
+
+
+def test_conservation_periodic():
+    s = _random_periodic(0.3)
     before = s.totals()
     for _ in range(100):
         s.step()
@@ -66,8 +70,15 @@ def test_conservation_periodic():
     # pairwise-antisymmetric forces: momentum to round-off
     assert after[1] == pytest.approx(before[1], abs=1e-13)
     assert after[0] == before[0]
-    # leapfrog energy error is second order in dt, no secular drift: < 1e-5 relative
-    assert after[2] == pytest.approx(before[2], rel=1e-5)
+    # pairwise forces conserve energy exactly; what remains is the leapfrog's time error
+    # (dissipation evaluated at predicted velocities), 1.3e-5 at C = 0.3 over t = 0.06 ...
+    err = abs(after[2] / before[2] - 1.0)
+    assert err < 3e-5
+    # ... and falling at least as dt^2 when the time step is halved (measured: 11x)
+    fine = _random_periodic(0.15)
+    while fine.t < s.t:
+        fine.step(min(fine.max_dt(), s.t - fine.t))
+    assert abs(fine.totals()[2] / before[2] - 1.0) < err / 4.0
 
 
 def test_sph_sod_l1():

@@ -1,0 +1,173 @@
+"""Shock with cooling: the post-shock layer approaches the isothermal jump.
+
+Gas of density ``rho1``, temperature ``T1 = 1e4 K`` streams at ``v0 = 5
+c_iso`` into a reflecting wall at ``x = 0``; a shock moves off the wall.
+Without cooling the compression is the adiabatic one of the exact Riemann
+problem (symmetric collision, :mod:`coolkit.hydro.riemann`; about 3.8 for
+gamma = 5/3 at this Mach number). With cooling back to the upstream
+temperature on a time ``t_cool`` short against the run time ``t_dyn``, the
+dense layer at the wall obeys the isothermal jump conditions (mass and
+momentum flux across a shock with equal up- and downstream temperature;
+e.g. Shu 1992, *The Physics of Astrophysics II*, ch. 16, or Field 1965's
+isothermal limit): with ``m = v0 / c_iso`` (wall frame, downstream at rest)
+the shock's isothermal Mach number is ``M = (m + sqrt(m^2 + 4))/2`` and the
+compression ``rho2/rho1 = M^2`` (27.0 for ``m = 5``). For a downstream
+``s2 = p2/rho2 != s1`` the same conservation laws give
+``s2 r^2 - (s1 + s2 + v0^2) r + s1 = 0`` for ``r = rho2/rho1``, used for the
+coolkit cooling run, whose layer settles at its own equilibrium
+temperature (and mean molecular weight).
+
+Cooling laws: ``powerlaw`` is ``Lambda = Lambda0 (T/T1)^(1/2)`` clipped at
+``T1`` (:class:`~coolkit.hydro.analytic_cooling.PowerLawCooling` with
+``T_floor = T1``, no heating), so the layer cools exactly back to T1;
+``Lambda0`` is scaled to give ``t_cool / t_dyn = 10, 1, 0.1, 0.01`` for the
+gas just behind the adiabatic shock (SPH: 1 and 0.01). ``coolkit`` is ``coolkit.Cooling``
+with the default CIE table plus constant heating per unit mass balancing
+cooling in the upstream gas (``t_cool/t_dyn`` then follows from the
+table). Metric: the median density of the shocked gas within
+``x < 0.5 x_shock`` (away from the wall-heating cells, Noh 1987) over
+``rho1``, against ``M^2`` (and against ``r(s2)`` for the coolkit run).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from coolkit import Cooling
+from coolkit.constants import k_B, m_H
+from coolkit.hydro.analytic_cooling import PowerLawCooling
+from coolkit.hydro.cooling_source import CoolingSource
+from coolkit.hydro.grid import GridSolver
+from coolkit.hydro.riemann import solve
+from coolkit.hydro.sph import SPHSolver
+
+from .common import profile
+
+GAMMA, MU, X_H = 5.0 / 3.0, 0.6, 0.76
+N_H1, T1, MACH = 1.0, 1e4, 5.0
+S1 = k_B * T1 / (MU * m_H)                 # isothermal sound speed squared
+RHO1 = N_H1 * m_H / X_H
+V0 = MACH * np.sqrt(S1)
+T_DYN = 3.156e13                           # 1 Myr
+BOX = 0.5 * V0 * T_DYN                     # holds the adiabatic shock (x_s ~ v0 t / 2.8)
+#: t_cool / t_dyn of the power-law runs; SPH resolves the cooled layer (compression 27) with
+#: particles, so its steps shrink with the layer: fewer runs at a coarser default resolution.
+TCOOL_OVER_TDYN = {"grid": (10.0, 1.0, 0.1, 0.01), "sph": (1.0, 0.01)}
+DEFAULT_N = {"grid": 200, "sph": 50}
+
+ADIABATIC = solve((RHO1, V0, RHO1 * S1), (RHO1, -V0, RHO1 * S1), GAMMA)   # p = rho s
+
+
+def jump_ratio(s1, s2, v0):
+    """Compression ``r`` of a shock off a wall with downstream temperature ``s2`` (module docstring)."""
+    b = s1 + s2 + v0 * v0
+    return (b + np.sqrt(b * b - 4.0 * s1 * s2)) / (2.0 * s2)
+
+
+def isothermal_mach_squared():
+    """``M^2 = ((m + sqrt(m^2 + 4))/2)^2``, the isothermal compression."""
+    return float(((MACH + np.sqrt(MACH**2 + 4.0)) / 2.0) ** 2)
+
+
+def powerlaw_cooling(tcool_over_tdyn):
+    """Power law clipped at T1, scaled so the adiabatic post-shock gas has ``t_cool = f t_dyn``."""
+    rho2, p2 = ADIABATIC.rho_star_right, ADIABATIC.p_star
+    u2 = np.array([p2 / ((GAMMA - 1.0) * rho2)])
+    ref = PowerLawCooling(Lambda0=1e-22, beta=0.5, T_ref=T1, X=X_H, mu=MU, gamma=GAMMA, T_floor=T1)
+    tc = float(ref.cooling_time(np.array([rho2]), u2)[0])
+    return PowerLawCooling(Lambda0=1e-22 * tc / (tcool_over_tdyn * T_DYN), beta=0.5, T_ref=T1, X=X_H, mu=MU,
+                           gamma=GAMMA, T_floor=T1)
+
+
+def coolkit_cooling():
+    """``coolkit.Cooling`` (CIE table) with specific heating balancing it at (rho1, T1)."""
+    from coolkit.tables import default_table_path
+
+    table = default_table_path("cie")
+    u1 = np.array([S1 / (GAMMA - 1.0)])
+    heat = float(u1[0] / Cooling(mode="table", table=table).cooling_time(np.array([RHO1]), u1)[0])
+    # clip: the SPH particle at the wall is compressed past the table's n_H = 1e4 cm^-3
+    return Cooling(mode="table", table=table, specific_heating=heat, out_of_range="clip")
+
+
+def make(solver, N, cooling=None):
+    """Inflow onto a wall at x = 0; ``N`` cells (or particle spacing) across BOX."""
+    src = [] if cooling is None else [CoolingSource(cooling)]
+    u1 = S1 / (GAMMA - 1.0)
+    if solver == "grid":
+        return GridSolver(0.0, BOX, np.full(N, RHO1), -V0, np.full(N, RHO1 * S1), gamma=GAMMA,
+                          boundary=("reflecting", "outflow"), sources=src)
+    # SPH (closed box): uniform inflow to 4 BOX, then a linear velocity ramp to rest at the far
+    # wall (6 BOX), a smooth homologous expansion instead of a cavity; the rarefaction from
+    # the start of the ramp travels (v0 + c) t_dyn = 2.5 BOX and never reaches the shock.
+    length = 6.0 * BOX
+    n = 6 * N
+    x = (np.arange(n) + 0.5) * length / n
+    v = -V0 * np.clip((length - x) / (2.0 * BOX), 0.0, 1.0)
+    return SPHSolver(x, RHO1 * length / n, v, u1, gamma=GAMMA, box=(0.0, length), boundary="reflecting",
+                     sources=src)
+
+
+def compression(sim):
+    """``(median rho / rho1 of shocked gas with x < x_s / 2, x_s)``; shocked means rho > 2 rho1."""
+    x, rho = np.asarray(sim.x), np.asarray(sim.rho)
+    shocked = (rho > 2.0 * RHO1) & (x < BOX)
+    xs = float(x[shocked].max())
+    inner = shocked & (x < 0.5 * xs) & (x > 0.05 * xs)
+    return float(np.median(rho[inner]) / RHO1), xs
+
+
+def simulate(solver, N=None):
+    N = DEFAULT_N[solver] if N is None else int(N)
+    M2 = isothermal_mach_squared()
+    rows = []
+    sim = make(solver, N).evolve(T_DYN)
+    r_ad, xs = compression(sim)
+    r_ad_exact = ADIABATIC.rho_star_right / RHO1
+    rows.append({"law": "adiabatic", "tcool_over_tdyn": float("inf"), "compression": r_ad,
+                 "reference": r_ad_exact, "rel_error": r_ad / r_ad_exact - 1.0, "x_shock": xs})
+    profiles = {"adiabatic": profile(sim)}
+    for f in TCOOL_OVER_TDYN[solver]:
+        sim = make(solver, N, powerlaw_cooling(f)).evolve(T_DYN)
+        r, xs = compression(sim)
+        rows.append({"law": "powerlaw", "tcool_over_tdyn": f, "compression": r, "reference": M2,
+                     "rel_error": r / M2 - 1.0, "x_shock": xs})
+        profiles[f"t_cool/t_dyn = {f:g}"] = profile(sim)
+    cooling = coolkit_cooling()
+    sim = make(solver, N, cooling).evolve(T_DYN)
+    r, xs = compression(sim)
+    T = np.asarray(sim.sources[0].temperature(sim.fluid(), sim.t))
+    inner = (np.asarray(sim.x) < 0.5 * xs) & (np.asarray(sim.x) > 0.05 * xs)
+    s2 = float(np.median((np.asarray(sim.p) / np.asarray(sim.rho))[inner]))   # p/rho of the layer
+    r_s2 = float(jump_ratio(S1, s2, V0))
+    rows.append({"law": "coolkit cie", "compression": r, "reference": r_s2, "rel_error": r / r_s2 - 1.0,
+                 "x_shock": xs, "T_layer_K": float(np.median(T[inner])), "s2_over_s1": s2 / S1,
+                 "rel_error_vs_M2": r / M2 - 1.0})
+    prof = profile(sim)
+    prof["T"] = T
+    profiles["coolkit cie"] = prof
+    metrics = {"isothermal_M2": M2, "adiabatic_exact": r_ad_exact, "runs": rows,
+               "powerlaw_shortest_tcool_rel_error": rows[len(TCOOL_OVER_TDYN[solver])]["rel_error"]}
+    params = {"gamma": GAMMA, "mu": MU, "n_H1": N_H1, "T1": T1, "v0_over_c_iso": MACH, "t_dyn_s": T_DYN,
+              "box_cm": BOX, "N": N, "tcool_over_tdyn": list(TCOOL_OVER_TDYN[solver]),
+              "powerlaw": "Lambda0 (T/T1)^0.5, floor at T1, no heating",
+              "coolkit": "Cooling table mode (default cie) + specific heating balancing at (rho1, T1)"}
+    return {"metrics": metrics, "parameters": params, "profile": prof,
+            "plot": lambda fig: _plot(fig, profiles, M2, r_ad_exact)}
+
+
+def _plot(fig, profiles, M2, r_ad):
+    ax1, ax2 = fig.subplots(1, 2)
+    for name, p in profiles.items():
+        ax1.semilogy(p["x"] / BOX, p["rho"] / RHO1, ".-", ms=2, lw=0.5, label=name)
+    ax1.axhline(M2, color="k", ls="--", lw=1, label="isothermal M^2")
+    ax1.axhline(r_ad, color="k", ls=":", lw=1, label="adiabatic (exact)")
+    ax1.set_xlim(0, 1)
+    ax1.set_xlabel("x / box")
+    ax1.set_ylabel("rho / rho1")
+    ax1.legend(fontsize=7)
+    for name, p in profiles.items():
+        ax2.semilogy(p["x"] / BOX, p["p"] / (p["rho"] * S1) * T1, ".-", ms=2, lw=0.5, label=name)
+    ax2.set_xlim(0, 1)
+    ax2.set_xlabel("x / box")
+    ax2.set_ylabel("T at mu = 0.6 [K]")
