@@ -151,6 +151,8 @@ class RateSet:
             if case is None or case == name_or_path.case:
                 return name_or_path
             name_or_path = name_or_path.source
+        if not isinstance(name_or_path, (str, Path)):
+            raise RateSetError(f"rates={name_or_path!r}: expected a rate-set name, a path or a RateSet")
         text, source = _read_source(name_or_path)
         try:
             data = yaml.safe_load(text)
@@ -175,7 +177,10 @@ class RateSet:
             :attr:`coolkit.rates.catalogue.Process.units`.
         """
         T = _check_temperature(T)
-        names = self.entries if processes is None else processes
+        names = self.entries if processes is None else list(processes)
+        unknown = [n for n in names if n not in self.entries]
+        if unknown:
+            raise ValueError(f"processes={unknown!r}: not in rate set {self.name!r}; known: {', '.join(self.entries)}")
         return {n: self.entries[n](T) for n in names}
 
     def evaluate(self, process: str, T) -> np.ndarray:
@@ -188,7 +193,10 @@ class RateSet:
         return self.entries[process](T)
 
     def compton(self, T, z) -> np.ndarray:
-        """Compton cooling per free electron [erg s^-1] (negative = heating) at T and z."""
+        """Compton cooling per free electron [erg s^-1] (negative = heating) at T and z (finite, > -1)."""
+        z_arr = np.asarray(z, dtype=float)
+        if not np.all(np.isfinite(z_arr) & (z_arr > -1.0)):
+            raise ValueError(f"z = {z!r} must be finite and > -1")
         return COMPTON_FORMS[self.compton_form](_check_temperature(T), z, **self.compton_params)
 
     def describe(self) -> dict[str, Any]:

@@ -327,7 +327,11 @@ class TreecoolUVB(UVB):
             raise ValueError(f"TREECOOL file {self.path}: cannot be read ({exc.strerror})") from None
         self.sha256 = hashlib.sha256(raw).hexdigest()
         rows = []
-        for lineno, line in enumerate(raw.decode("utf-8").splitlines(), start=1):
+        try:
+            text_all = raw.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise ValueError(f"TREECOOL file {self.path}: not a text file ({exc.reason} at byte {exc.start})") from None
+        for lineno, line in enumerate(text_all.splitlines(), start=1):
             text = line.strip()
             if not text or text.startswith("#"):
                 continue

@@ -277,7 +277,12 @@ def _validate(axes, data, attrs, where: str) -> None:
     if missing:
         raise ValueError(f"{where}: wrong layout, missing dataset(s) {', '.join(missing)}")
     for name, values in data.items():
-        schema.units_of(name)  # unknown names raise
+        try:
+            schema.units_of(name)
+        except ValueError as exc:
+            raise ValueError(f"{where}: {exc}") from None
+        if values.dtype.kind not in "fiu":
+            raise ValueError(f"{where}: dataset {name} has dtype {values.dtype}, expected numbers")
         if values.shape != shape:
             raise ValueError(f"{where}: dataset {name} has shape {values.shape}, expected {shape} "
                              f"(n_nH, n_z, n_T)")
@@ -285,5 +290,8 @@ def _validate(axes, data, attrs, where: str) -> None:
             raise ValueError(f"{where}: dataset {name} has non-finite values")
         if name not in schema.SIGNED and np.any(values < 0):
             raise ValueError(f"{where}: dataset {name} has negative values")
-    if attrs.get("kind") not in schema.KINDS:
+    for key in ("rates", "uvb"):
+        if not isinstance(attrs.get(key), dict):
+            raise ValueError(f"{where}: attribute {key} must be a JSON mapping, got {attrs.get(key)!r}")
+    if not isinstance(attrs.get("kind"), str) or attrs.get("kind") not in schema.KINDS:
         raise ValueError(f"{where}: kind {attrs.get('kind')!r} is not one of {schema.KINDS}")

@@ -319,12 +319,9 @@ RATESET_CALL_CASES = [
     ("compton-T-negative", lambda rs: rs.compton(-1.0, 0.0), r"T\[0\] = -1.0"),
     ("load-unknown", lambda rs: RateSet.load("nosuchset"), r"rates='nosuchset'.*available"),
     ("load-case-C", lambda rs: RateSet.load("kwh96", case="C"), r"case='C'"),
-    pytest.param("coefficients-unknown-process", lambda rs: rs.coefficients(1e4, processes=["bogus"]),
-                 r"bogus.*known", marks=bug("RateSet.coefficients(processes=['bogus']) raises a bare KeyError")),
-    pytest.param("compton-z-nan", lambda rs: rs.compton(1e4, np.nan), r"\bz\b", marks=bug(
-        "RateSet.compton(T, z=nan) returns NaN silently (z is not validated)")),
-    pytest.param("load-wrong-type", lambda rs: RateSet.load(5), r"rate", marks=bug(
-        "RateSet.load(5) leaks pathlib's 'expected str, bytes or os.PathLike' without naming the argument")),
+    ("coefficients-unknown-process", lambda rs: rs.coefficients(1e4, processes=["bogus"]), r"bogus.*known"),
+    ("compton-z-nan", lambda rs: rs.compton(1e4, np.nan), r"\bz\b"),
+    ("load-wrong-type", lambda rs: RateSet.load(5), r"rate"),
 ]
 
 
@@ -416,8 +413,7 @@ TREECOOL_CASES = [
     ("one-row", f"{GOOD_ROW}\n", r"at least 2 data rows, found 1"),
     ("empty", "", r"at least 2 data rows, found 0"),
     ("only-comments", "# a\n# b\n\n", r"found 0"),
-    pytest.param("binary", b"\xff\xfe\x00 garbage\n", r"TREECOOL", marks=bug(
-        "a non-UTF-8 TREECOOL file raises a bare UnicodeDecodeError that does not name the file")),
+    ("binary", b"\xff\xfe\x00 garbage\n", r"TREECOOL"),
 ]
 
 

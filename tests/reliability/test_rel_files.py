@@ -191,22 +191,16 @@ LAYOUT_CASES = [
     ("rates-not-json", lambda h: h.attrs.__setitem__("rates", "{not json"), "JSONDecodeError"),
     ("checksum-edited", lambda h: h.attrs.__setitem__("checksum", "sha256:" + "0" * 64), "checksum mismatch"),
     ("value-edited", lambda h: h["data/cooling_over_nH2"].__setitem__((1, 1, 1), 1e-22), "checksum mismatch"),
-    pytest.param("unknown-dataset", lambda h: h.create_dataset("data/bogus", data=h["data/mu"][()]), "bogus",
-                 marks=bug("an unknown dataset name is rejected by schema.units_of with a message that does not "
-                           "name the file")),
-    pytest.param("string-dataset", lambda h: _replace(h, "data/mu", np.full(h["data/mu"].shape, b"ab")), "mu",
-                 marks=bug("a dataset of strings raises TypeError (numpy isfinite) instead of a ValueError naming "
-                           "the file: the CLI prints a traceback")),
+    ("unknown-dataset", lambda h: h.create_dataset("data/bogus", data=h["data/mu"][()]), "bogus"),
+    ("string-dataset", lambda h: _replace(h, "data/mu", np.full(h["data/mu"].shape, b"ab")), "mu"),
     pytest.param("X-not-a-number", lambda h: h.attrs.__setitem__("X", "abc"), "X", marks=bug(
         "a non-numeric X attribute gives 'could not convert string to float' without the file name")),
     pytest.param("X-edited", lambda h: h.attrs.__setitem__("X", 0.5), "X", marks=bug(
         "editing the X attribute is not detected (the checksum does not cover attributes)")),
     pytest.param("recipe-edited", lambda h: h.attrs.__setitem__("recipe", "garbage"), "recipe", marks=bug(
         "editing the stored recipe (the provenance used to rebuild) is not detected")),
-    pytest.param("uvb-not-a-mapping", lambda h: h.attrs.__setitem__("uvb", "[1, 2]"), "uvb", marks=bug(
-        "a uvb attribute that is valid JSON but not a mapping loads; has_uvb then raises AttributeError")),
-    pytest.param("kind-array", lambda h: h.attrs.__setitem__("kind", np.array([1, 2])), "kind", marks=bug(
-        "an array-valued kind attribute raises numpy's 'truth value of an array is ambiguous' without the file")),
+    ("uvb-not-a-mapping", lambda h: h.attrs.__setitem__("uvb", "[1, 2]"), "uvb"),
+    ("kind-array", lambda h: h.attrs.__setitem__("kind", np.array([1, 2])), "kind"),
 ]
 
 
