@@ -86,3 +86,12 @@ def test_cvode_advance_many_cells_matches_evolve(reference):
 def test_cvode_bad_times():
     with pytest.raises(ValueError, match="strictly increasing"):
         cvode.evolve(NET, [0.0, 2.0, 1.0], 1.0, {"HII": 1.0, "HeII": 0.0, "HeIII": NET.y}, T=1e6)
+
+
+def test_two_output_times_give_two_states():
+    """evolve(t=[0, t1]) returns the start and the state at t1 (not CVODE's internal steps)."""
+    x0 = equilibrium(T0, N_H).x
+    two = cvode.evolve(NET, [0.0, 1e14], N_H, x0, T=T0)
+    three = cvode.evolve(NET, [0.0, 5e13, 1e14], N_H, x0, T=T0)
+    assert two.t.size == 2 and two.t[-1] == 1e14
+    assert two.T[0] == pytest.approx(T0, rel=1e-12) and two.T[-1] == pytest.approx(three.T[-1], rel=1e-8)

@@ -96,13 +96,17 @@ def evolve(network: Network, t, n_H, x, T=None, u=None, z: float = 0.0, mode: st
     cell = _Cell(network, cells.params, mode, T_floor)
     solver = CVODE(cell, method="BDF", rtol=rtol, atol=np.array([atol, atol, atol, ATOL_W]),
                    max_num_steps=MAX_NUM_STEPS)
-    res = solver.solve(t, cells.s0[:, 0].copy())
+    # scikit-sundae reads a 2-point time array as a span and returns its internal steps:
+    # ask for an interior time too and keep the two requested ones.
+    keep = slice(None) if t.size > 2 else [0, 2]
+    res = solver.solve(t if t.size > 2 else np.array([t[0], 0.5 * t[1], t[1]]), cells.s0[:, 0].copy())
     if not res.success:
         raise ValueError(f"CVODE failed: {res.message}")
-    s = np.ascontiguousarray(res.y.T)
-    d = derive(s, res.t, cells.params, network.y, mode)  # (1,)-shaped parameters broadcast over t
+    s = np.ascontiguousarray(res.y.T[:, keep])
+    times = res.t[keep]
+    d = derive(s, times, cells.params, network.y, mode)  # (1,)-shaped parameters broadcast over t
     w = s[3] if mode != ISOTHERMAL else s[3] * (1.0 + network.y + d.xe)
-    return Track(res.t, d.T, d.n_H, Abundances.from_ionized(s[0], s[1], s[2], network.y),
+    return Track(times, d.T, d.n_H, Abundances.from_ionized(s[0], s[1], s[2], network.y),
                  w * specific_energy_per_w(network.y), int(res.nfev))
 
 
