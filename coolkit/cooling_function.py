@@ -20,8 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import constants, species
-from .equilibrium import _positive, solve_equilibrium
-from .network import RADIATIVE_PROCESSES, Abundances, HeatingCooling, Network
+from .equilibrium import solve_equilibrium
+from .inputs import positive_array
+from .network import Abundances, HeatingCooling, Network
 
 #: Leading CSV/table columns of a cooling curve, in order (issue 3 interface).
 LEADING_COLUMNS = ("T", "nH", "z", "ne_over_nH", "x_HI", "x_HII", "x_HeI", "x_HeII", "x_HeIII", "mu",
@@ -114,7 +115,7 @@ def cooling_curve(T, nH, z: float = 0.0, rates="kwh96", uvb=None, X: float = 0.7
     CoolingCurve
     """
     network = network or Network(rates, uvb, X, case, shielding)
-    T, nH = np.broadcast_arrays(_positive("T", T), _positive("nH", nH))
+    T, nH = np.broadcast_arrays(positive_array("T", T), positive_array("nH", nH))
     k = network.coefficients(T)
     state = solve_equilibrium(network, T, nH, network.photo_rates(z), k=k)
     terms = network.heating_cooling(T, nH, state.x, z, k=k, photo=state.photo)
@@ -141,7 +142,7 @@ def equilibrium_temperature(nH, z: float = 0.0, rates="kwh96", uvb=None, X: floa
         As for :func:`cooling_curve`.
     """
     network = Network(rates, uvb, X, case, shielding)
-    nH = _positive("nH", nH)
+    nH = positive_array("nH", nH)
     grid = np.logspace(np.log10(T_range[0]), np.log10(T_range[1]), points)
     net = cooling_curve(grid[:, None], nH.ravel()[None, :], z, network=network).terms.net
     crossing = (net[:-1] < 0) & (net[1:] >= 0)

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .inputs import positive_array
 from .network import Abundances, Network
 from .rates.photoionization import PhotoRates
 
@@ -231,15 +232,7 @@ def equilibrium(T, nH, z=0.0, rates="kwh96", uvb=None, X: float = 0.76, case: st
         Non-finite or non-positive T or nH (message names the first bad index).
     """
     network = rates if isinstance(rates, Network) else Network(rates, uvb, X, case, shielding)
-    T = _positive("T", T)
-    nH = _positive("nH", nH)
+    T = positive_array("T", T)
+    nH = positive_array("nH", nH)
     return solve_equilibrium(network, T, nH, network.photo_rates(z), tol)
 
-
-def _positive(name: str, value) -> np.ndarray:
-    a = np.asarray(value, dtype=float)
-    bad = ~(np.isfinite(a) & (a > 0))
-    if bad.any():
-        i = int(np.flatnonzero(bad.ravel())[0])
-        raise ValueError(f"{name}[{i}] = {float(a.ravel()[i])!r} is invalid: must be finite and > 0")
-    return a

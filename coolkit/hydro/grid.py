@@ -43,6 +43,7 @@ from .euler import conserved, flux, primitive, sound_speed
 from .fluid import Fluid, apply_sources, sources_max_dt
 from .hllc import hllc_flux
 from .limiters import LIMITERS
+from .stepping import TimeStepping
 
 SCHEMES = ("muscl-hancock", "lax-wendroff")
 BOUNDARIES = ("outflow", "reflecting", "periodic")
@@ -74,7 +75,7 @@ def _pad(q, boundary, sign):
     return out
 
 
-class GridSolver:
+class GridSolver(TimeStepping):
     """Uniform-grid 1D Euler solver (ideal gas, any gamma).
 
     Parameters
@@ -291,15 +292,3 @@ class GridSolver:
         self.n_steps += 1
         return dt
 
-    def evolve(self, t_end, max_steps=10_000_000, callback=None):
-        """Advance to ``t_end`` exactly; ``callback(self)`` after every step."""
-        if t_end < self.t:
-            raise ValueError(f"t_end = {t_end!r} is before the current time {self.t!r}")
-        while self.t < t_end and self.n_steps < max_steps:
-            dt = min(self.max_dt(), t_end - self.t)
-            if (t_end - self.t - dt) < 1e-12 * max(abs(t_end), 1.0):
-                dt = t_end - self.t
-            self.step(dt)
-            if callback is not None:
-                callback(self)
-        return self

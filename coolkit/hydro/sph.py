@@ -39,6 +39,7 @@ from . import kernel
 from .checks import choice, in_range, positive, positive_array
 from .fluid import Fluid, apply_sources, sources_max_dt
 from .neighbours import gather_pairs, symmetric_pairs
+from .stepping import TimeStepping
 from .viscosity_switch import (DEFAULT_ALPHA_MIN, DEFAULT_DECAY, SWITCHES, cd_limiter, cullen_dehnen,
                                morris_monaghan)
 
@@ -48,7 +49,7 @@ _H_MAXITER = 30
 _SEARCH = 1.25       # neighbour-search radius in units of the kernel support of the current h
 
 
-class SPHSolver:
+class SPHSolver(TimeStepping):
     """1D SPH with adaptive smoothing lengths and switched viscosity.
 
     Parameters
@@ -341,15 +342,3 @@ class SPHSolver:
             for k in self.scalars:
                 self.scalars[k] = self.scalars[k][order]
 
-    def evolve(self, t_end, max_steps=10_000_000, callback=None):
-        """Advance to ``t_end`` exactly; ``callback(self)`` after every step."""
-        if t_end < self.t:
-            raise ValueError(f"t_end = {t_end!r} is before the current time {self.t!r}")
-        while self.t < t_end and self.n_steps < max_steps:
-            dt = min(self.max_dt(), t_end - self.t)
-            if (t_end - self.t - dt) < 1e-12 * max(abs(t_end), 1.0):
-                dt = t_end - self.t
-            self.step(dt)
-            if callback is not None:
-                callback(self)
-        return self

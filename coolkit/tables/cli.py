@@ -12,19 +12,10 @@ import time
 
 import click
 
+from ..cli import _Group
 from .builder import build_table
 from .recipe import load_recipe, presets
 from .table import CoolingTable
-
-
-class _Group(click.Group):
-    """Turns ValueError from the library into a clean CLI error."""
-
-    def invoke(self, ctx):
-        try:
-            return super().invoke(ctx)
-        except ValueError as exc:
-            raise click.ClickException(str(exc)) from None
 
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})

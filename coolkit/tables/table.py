@@ -22,6 +22,7 @@ from .. import __version__, constants, species
 from ..cooling_function import GAMMA_MONATOMIC
 from . import schema
 from ..atomic import atomic_path
+from ..inputs import positive_array
 from .interpolate import log_or_nan, stencil
 
 #: HDF5 filter settings for the data arrays (lossless; the checksum is over the values).
@@ -168,7 +169,7 @@ class CoolingTable:
                 raise ValueError(f"z is required: the table has {self.z.size} redshifts "
                                  f"in [{self.z[0]:g}, {self.z[-1]:g}]")
             z = self.z[0]
-        T, nH = _positive("T", T), _positive("nH", nH)
+        T, nH = positive_array("T", T), positive_array("nH", nH)
         query = {"nH": np.log10(nH), "z": np.asarray(z, dtype=float), "T": np.log10(T)}
         return stencil([(q, self.axes[a]) for q, a, _ in _QUERY_AXES], [query[q] for q, _, _ in _QUERY_AXES],
                        out_of_range, [s for _, _, s in _QUERY_AXES])
@@ -213,15 +214,6 @@ class CoolingTable:
 
 
 # ---------------------------------------------------------------------- helpers
-def _positive(name, value) -> np.ndarray:
-    a = np.asarray(value, dtype=float)
-    bad = ~(np.isfinite(a) & (a > 0))
-    if bad.any():
-        i = int(np.flatnonzero(bad.ravel())[0])
-        raise ValueError(f"{name}[{i}] = {float(a.ravel()[i])!r} is invalid: must be finite and > 0")
-    return a
-
-
 def _write(f: h5py.File, table: CoolingTable) -> None:
     a = table.attrs
     f.attrs["schema"] = schema.SCHEMA_VERSION
