@@ -7,7 +7,6 @@ error with a non-zero exit status (no traceback).
 from __future__ import annotations
 
 import csv
-import io
 import json
 import sys
 
